@@ -8,7 +8,7 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
 # Debian ships OpenVDB's FindOpenVDB.cmake but no config package. Its folder
 # also holds FindTBB/FindOpenEXR modules that would shadow the config packages
 # found above, so it joins the module path only now.
@@ -29,7 +29,11 @@ endif()
 # OpenCV's CMake package predates imported-target-only usage: wrap it.
 if(NOT TARGET semrec_opencv)
   add_library(semrec_opencv INTERFACE)
-  target_link_libraries(semrec_opencv INTERFACE ${OpenCV_LIBS})
+  target_link_libraries(semrec_opencv INTERFACE opencv_core opencv_imgproc opencv_imgcodecs)
   target_include_directories(semrec_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
   install(TARGETS semrec_opencv EXPORT semrecTargets)
+  # The DNN module (ONNX networks, mvs/scores) only where it is used.
+  add_library(semrec_opencv_dnn INTERFACE)
+  target_link_libraries(semrec_opencv_dnn INTERFACE semrec_opencv opencv_dnn)
+  install(TARGETS semrec_opencv_dnn EXPORT semrecTargets)
 endif()

@@ -13,6 +13,7 @@ add_subdirectory(engine)
 add_subdirectory(dataterms)
 add_subdirectory(priors)
 add_subdirectory(solvers)
+add_subdirectory(mvs)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
 

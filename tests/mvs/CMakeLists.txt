@@ -1,0 +1,12 @@
+# One test binary per mvs area: tests/mvs/<area>/*_test.cc.
+file(GLOB _areas LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
+list(SORT _areas)
+foreach(dir ${_areas})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(area ${dir} NAME)
+    file(GLOB _tests CONFIGURE_DEPENDS "${dir}/*_test.cc")
+    if(_tests)
+      semrec_add_test(mvs_${area}_test SOURCES ${_tests} DEPS semrec::mvs semrec_opencv_dnn TBB::tbb)
+    endif()
+  endif()
+endforeach()
