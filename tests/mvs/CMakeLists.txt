@@ -7,6 +7,8 @@ foreach(dir ${_areas})
     file(GLOB _tests CONFIGURE_DEPENDS "${dir}/*_test.cc")
     if(_tests)
       semrec_add_test(mvs_${area}_test SOURCES ${_tests} DEPS semrec::mvs semrec_opencv_dnn TBB::tbb)
+      # Tests read the repository's own files (mvs/models/*.json).
+      target_compile_definitions(mvs_${area}_test PRIVATE SEMREC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     endif()
   endif()
 endforeach()
