@@ -42,5 +42,7 @@ void AddDemoCommand(CLI::App& app, Commands& commands);
 void AddBenchCommand(CLI::App& app, Commands& commands);
 void AddTrainPriorCommand(CLI::App& app, Commands& commands);
 void AddShowPriorCommand(CLI::App& app, Commands& commands);
+void AddStereoCommand(CLI::App& app, Commands& commands);
+void AddScoresCommand(CLI::App& app, Commands& commands);
 
 }  // namespace semrec::app

@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
   semrec::app::AddBenchCommand(app, commands);
   semrec::app::AddTrainPriorCommand(app, commands);
   semrec::app::AddShowPriorCommand(app, commands);
+  semrec::app::AddStereoCommand(app, commands);
+  semrec::app::AddScoresCommand(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -7,3 +7,7 @@ add_executable(dataterm_bench dataterm_bench.cc)
 target_link_libraries(dataterm_bench PRIVATE semrec::dataterms semrec::engine benchmark::benchmark TBB::tbb)
 # The bench renders its own frames with engine/synth.
 semrec_project_warnings(dataterm_bench)
+
+add_executable(stereo_bench stereo_bench.cc)
+target_link_libraries(stereo_bench PRIVATE semrec::mvs semrec::engine benchmark::benchmark TBB::tbb)
+semrec_project_warnings(stereo_bench)

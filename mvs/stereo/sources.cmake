@@ -1,0 +1,21 @@
+# mvs/stereo: multi-view plane-sweep stereo (docs/stereo.md): neighbour views,
+# depth ranges, ZNCC costs, the sweep, filters and the per-dataset driver.
+list(APPEND SEMREC_MVS_SOURCES
+  stereo/depth_accuracy.cc
+  stereo/depth_filters.cc
+  stereo/depth_maps.cc
+  stereo/plane_sweep.cc
+  stereo/plane_sweep_options.cc
+  stereo/stereo_io.cc
+  stereo/view_selection.cc
+  stereo/zncc.cc
+  stereo/zncc_cv.h)  # internal: includes OpenCV, not installed
+list(APPEND SEMREC_MVS_HEADERS
+  stereo/depth_accuracy.h
+  stereo/depth_filters.h
+  stereo/depth_maps.h
+  stereo/plane_sweep.h
+  stereo/plane_sweep_options.h
+  stereo/stereo_io.h
+  stereo/view_selection.h
+  stereo/zncc.h)
