@@ -1,5 +1,6 @@
 // `semrec show-prior FILE --out DIR`: per transition a PNG with the polar
 // plot of φ and the Wulff shape in a vertical plane, and a table of costs.
+// For an object prior (.vdb) three slices of its volume (priors/object_prior_plot.h).
 #include <memory>
 #include <string>
 
@@ -7,6 +8,9 @@
 
 #include "apps/command.h"
 #include "engine/core/label_set.h"
+#include "priors/object_prior_io.h"
+#include "priors/object_prior_mesh.h"
+#include "priors/object_prior_plot.h"
 #include "priors/prior_plot.h"
 #include "priors/prior_set.h"
 
@@ -20,7 +24,17 @@ struct ShowPriorCommandOptions {
   PriorPlotOptions plot;
 };
 
+void RunShowObjectPrior(const ShowPriorCommandOptions& o) {
+  const ObjectPrior prior = LoadObjectPrior(o.prior);
+  ObjectPriorPlotOptions plot;
+  plot.out_dir = o.out;
+  const auto files = DrawObjectPriorSlices(prior, plot);
+  fmt::print("{}", FormatObjectPriorSummary(prior));
+  fmt::print("{} slices written to {}\n", files.size(), o.out);
+}
+
 void RunShowPrior(const ShowPriorCommandOptions& o) {
+  if (std::filesystem::path(o.prior).extension() == ".vdb") return RunShowObjectPrior(o);
   const PriorSet priors = ReadPriorFile(o.prior);
   std::vector<std::string> names;
   if (!o.labels.empty()) {
@@ -43,7 +57,7 @@ void RunShowPrior(const ShowPriorCommandOptions& o) {
 void AddShowPriorCommand(CLI::App& app, Commands& commands) {
   auto opts = std::make_shared<ShowPriorCommandOptions>();
   CLI::App* sub = app.add_subcommand("show-prior", "Draw the polar plot of phi and the Wulff shape per transition");
-  sub->add_option("prior", opts->prior, "Prior file (JSON)")->required()->check(CLI::ExistingFile);
+  sub->add_option("prior", opts->prior, "Prior file (JSON, or .vdb object prior)")->required()->check(CLI::ExistingFile);
   sub->add_option("--out", opts->out, "Output folder for the PNGs")->required();
   sub->add_option("--labels", opts->labels, "Label set file naming the labels")->check(CLI::ExistingFile);
   sub->add_option("--up-axis", opts->plot.up_axis, "World axis that points up")

@@ -20,7 +20,7 @@ bool TrainPriorRunOptions::Check(std::string* why) const {
     return false;
   };
   if (cityjson.empty() && meshes.empty())
-    return fail("train-prior: give at least one --cityjson or --mesh input");
+    return fail("train-prior: give at least one --cityjson or --mesh input (or --object-meshes for an object prior)");
   if (out.empty()) return fail("train-prior: out (the prior file) is empty");
   std::string inner;
   if (!cityjson_options.Check(&inner)) return fail("cityjson options: " + inner);
