@@ -1,5 +1,6 @@
 #include "dataterms/dataterm_options.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -24,6 +25,10 @@ DataTermKind ParseDataTermKind(std::string_view name) {
   throw ValueError(fmt::format("data term '{}' is not one of tsdf, tvflux, semantic", name));
 }
 
+double DataTermOptions::BandM(double depth_m, double voxel_size_m) const {
+  return std::max(band_voxels * voxel_size_m, band_sigmas * DepthSigmaM(depth_m));
+}
+
 bool DataTermOptions::Check(std::string* why) const {
   auto fail = [&](std::string_view field, double value, std::string_view rule) {
     if (why) *why = fmt::format("DataTermOptions.{} = {} must be {}", field, value, rule);
@@ -32,6 +37,9 @@ bool DataTermOptions::Check(std::string* why) const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
   if (!positive(band_voxels)) return fail("band_voxels", band_voxels, "> 0");
+  if (!non_negative(depth_sigma_per_m2))
+    return fail("depth_sigma_per_m2", depth_sigma_per_m2, ">= 0");
+  if (!positive(band_sigmas)) return fail("band_sigmas", band_sigmas, "> 0");
   if (!positive(beta)) return fail("beta", beta, "> 0");
   if (!non_negative(class_weight)) return fail("class_weight", class_weight, ">= 0");
   if (!positive(class_depth_voxels))
@@ -55,6 +63,8 @@ bool DataTermOptions::Check(std::string* why) const {
 nlohmann::json DataTermOptions::ToJson() const {
   return {{"kind", DataTermKindName(kind)},
           {"band_voxels", band_voxels},
+          {"depth_sigma_per_m2", depth_sigma_per_m2},
+          {"band_sigmas", band_sigmas},
           {"beta", beta},
           {"class_weight", class_weight},
           {"class_depth_voxels", class_depth_voxels},
@@ -65,7 +75,8 @@ nlohmann::json DataTermOptions::ToJson() const {
           {"class_cost_clamp", class_cost_clamp},
           {"max_depth_m", max_depth_m},
           {"use_confidence", use_confidence},
-          {"tsdf_truncation_voxels", tsdf_truncation_voxels}};
+          {"tsdf_truncation_voxels", tsdf_truncation_voxels},
+          {"tsdf_space_carving", tsdf_space_carving}};
 }
 
 }  // namespace semrec

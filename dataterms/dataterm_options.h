@@ -26,9 +26,19 @@ DataTermKind ParseDataTermKind(std::string_view name);
 struct DataTermOptions {
   // Which data term to accumulate.
   DataTermKind kind = DataTermKind::kSemantic;
-  // Half-width δ of the band around each measured depth, in voxels (> 0).
-  // Three voxels cover the depth noise of the demo scene at its default voxel size.
+  // Least half-width of the band around each measured depth, in voxels (> 0).
+  // The band is δ(d) = max(band_voxels · voxel, band_sigmas · σ(d)): a voxel
+  // floor for precise depths, the noise model for far ones.
   double band_voxels = 3.0;
+  // Depth noise model σ(d) = depth_sigma_per_m2 · d² (metres; stereo/MVS
+  // error grows with the square of the depth), >= 0; 0 = band in voxels only.
+  // The default, 5 cm at 10 m and 1.25 m at 50 m, is a typical MVS figure
+  // (and semrec synth's default noise); set it to your sensor's.
+  double depth_sigma_per_m2 = 0.0005;
+  // Half-width of the band in noise standard deviations (> 0): 2σ keeps 95% of
+  // the measurements of a surface inside its band, so that the free-space
+  // reward in front of the band does not carve surfaces seen from far.
+  double band_sigmas = 2.0;
   // Weight β of the band costs per view and pixel (> 0).
   double beta = 1.0;
   // Weight of the class costs σ_i relative to the band (>= 0).
@@ -36,7 +46,8 @@ struct DataTermOptions {
   // Depth behind the measured surface that receives the class costs, in
   // voxels (> 0); the class costs go to (d + class_offset, d + class_offset + class_depth].
   double class_depth_voxels = 3.0;
-  // Where the class layer starts behind the measured depth, in voxels (>= 0).
+  // Where the class layer starts behind the measured depth, in voxels (>= 0);
+  // it starts at d + max(class_offset_voxels · voxel, band_sigmas · σ(d)).
   // Class costs favour occupied (free pays more, see free_class_cost_mix), so
   // a layer that starts at d leaks in front of the surface wherever depths are
   // noisy; starting it deeper keeps that bias inside the solid.
@@ -62,6 +73,15 @@ struct DataTermOptions {
   bool use_confidence = true;
   // TSDF only: truncation distance in voxels (> 0).
   double tsdf_truncation_voxels = 3.0;
+  // TSDF only: VDBFusion's space carving: voxels between the camera and the
+  // truncation band are integrated as free (+1), so every voxel a camera sees
+  // through is observed; TsdfToVolume then labels the voxels no view observed
+  // (the unseen inside of solids) occupied instead of free.
+  bool tsdf_space_carving = true;
+
+  // The band half-width δ(d) and the noise σ(d) at measured depth d, metres.
+  double DepthSigmaM(double depth_m) const { return depth_sigma_per_m2 * depth_m * depth_m; }
+  double BandM(double depth_m, double voxel_size_m) const;
 
   // False with *why naming the field, its value and the rule it breaks.
   bool Check(std::string* why) const;

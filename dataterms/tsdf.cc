@@ -24,6 +24,8 @@ TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
   DataTermOptions depth_only = options;
   depth_only.kind = DataTermKind::kTvFlux;  // no score maps needed
   const double mu = out.truncation_m;
+  const bool carve = options.tsdf_space_carving;
+  out.space_carving = carve;
   const int total = static_cast<int>(dataset.views.size());
   for (int vi = 0; vi < total; ++vi) {
     const View& view = dataset.views[vi];
@@ -41,7 +43,9 @@ TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
           const double wp = ev.weight[pixel];
           if (d <= 0 || wp <= 0) return;
           const double sdf = d - z;
-          if (sdf < -mu || sdf > mu) return;
+          // Space carving (VDBFusion): everything between the camera and the
+          // band is observed free space, integrated as +1.
+          if (sdf < -mu || (sdf > mu && !carve)) return;
           const double value = std::clamp(sdf / mu, -1.0, 1.0);
           const double w_new = w[v] + wp;
           t[v] = static_cast<float>((t[v] * w[v] + value * wp) / w_new);
@@ -67,11 +71,13 @@ LabeledVolume TsdfToVolume(const TsdfVolume& tsdf, const std::string& occupied_n
       if (!spec.Contains(ijk)) continue;
       const size_t i = static_cast<size_t>(spec.LinearIndex(ijk));
       const size_t k = static_cast<size_t>(b) * kDataBlockVoxels + v;
-      float x = 0.0f;
-      if (tsdf.weight[k] > 0) x = std::clamp(0.5f - 0.5f * tsdf.tsdf[k], 0.0f, 1.0f);
+      const bool observed = tsdf.weight[k] > 0;
+      // Carved: a voxel no view saw through is inside a solid (or hidden).
+      float x = tsdf.space_carving ? 1.0f : 0.0f;
+      if (observed) x = std::clamp(0.5f - 0.5f * tsdf.tsdf[k], 0.0f, 1.0f);
       occupancy[1][i] = x;
       occupancy[0][i] = 1.0f - x;
-      dense_labels[i] = (tsdf.weight[k] > 0 && tsdf.tsdf[k] < 0) ? 1 : 0;
+      dense_labels[i] = observed ? (tsdf.tsdf[k] < 0 ? 1 : 0) : (tsdf.space_carving ? 1 : 0);
     }
   }
   return LabeledVolume::FromDense(spec, dense_labels, labels, occupancy);

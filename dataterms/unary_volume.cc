@@ -1,5 +1,6 @@
 #include "dataterms/unary_volume.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -28,7 +29,7 @@ bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_si
   }
   const double w = ev.weight[pixel];
   if (w <= 0) return false;
-  const double band = options.band_voxels * voxel_size_m;
+  const double band = options.BandM(d, voxel_size_m);
   if (z_m < d - band) {
     out[0] -= static_cast<float>(options.free_space_weight * w);
     return true;
@@ -40,7 +41,9 @@ bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_si
     for (int l = 1; l < num_labels; ++l) out[l * stride] += band_cost;
     said = true;
   }
-  const double class_begin = d + options.class_offset_voxels * voxel_size_m;
+  const double class_begin =
+      d + std::max(options.class_offset_voxels * voxel_size_m,
+                   options.band_sigmas * options.DepthSigmaM(d));
   if (ev.has_classes() && z_m > class_begin &&
       z_m <= class_begin + options.class_depth_voxels * voxel_size_m) {
     const float cw = static_cast<float>(options.class_weight * w);

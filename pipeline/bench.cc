@@ -329,6 +329,11 @@ BenchReport RunBenchSuite(const BenchSuite& suite, const BenchOptions& options) 
       o.checkpoint_interval = 0;
       o.resume = false;
       o.write_meshes = o.write_interfaces = o.write_slices = false;
+      // A rendered scene knows its depth noise; the band follows it (as in
+      // `semrec demo`) unless the configuration sets depth_sigma_per_m2.
+      if (scene.synthetic && !config.spec.contains("depth_sigma_per_m2")) {
+        o.dataterm.depth_sigma_per_m2 = scene.synth.depth_noise.sigma_per_m2;
+      }
       pair_options[p] = o;
       keys[p] = {{"scene", scene.spec},
                  {"configuration", config.spec},

@@ -18,10 +18,11 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 DemoOptions::DemoOptions() {
-  // A 0.5 m grid over the town (~1.2M voxels) keeps the demo to a few minutes
-  // on two cores; the GT is rendered at 0.25 m so that the evaluation sees the
-  // reconstruction's discretisation error.
-  reconstruct.grid.voxel_size_m = 0.5;
+  // 0.25 m voxels, the GT's size (352x352x74, 9.2M voxels): a perfect volume
+  // at 0.5 m scores only miou 0.84 (poles and cars are thinner than a voxel;
+  // 0.90 at 0.3 m), so the target miou >= 0.85 needs the finer grid
+  // (docs/benchmarks.md, "Demo"). It costs about 8x the solve of 0.5 m.
+  reconstruct.grid.voxel_size_m = 0.25;
   reconstruct.solver.max_iterations = 300;
   reconstruct.checkpoint_interval = 0;
   // The hand-set urban prior lets ground run on under buildings and unseen
@@ -50,10 +51,13 @@ DemoResult RunDemo(const DemoOptions& options) {
   RunSynth(synth);
   result.synth_s = SecondsSince(t0);
 
+  // The demo knows its sensor: the band follows the depth noise it rendered.
+  ReconstructOptions reconstruct = options.reconstruct;
+  reconstruct.dataterm.depth_sigma_per_m2 = synth.depth_noise.sigma_per_m2;
   t0 = std::chrono::steady_clock::now();
   const std::filesystem::path recon_dir = options.out_dir / "reconstruction";
   SEMREC_LOG_INFO("demo: reconstructing into {}", recon_dir.string());
-  ReconstructResult recon = Reconstruct(LoadDataset(synth.out_dir), recon_dir, options.reconstruct);
+  ReconstructResult recon = Reconstruct(LoadDataset(synth.out_dir), recon_dir, reconstruct);
   result.reconstruct_s = SecondsSince(t0);
   result.solver_report = recon.solver.BriefReport();
   result.prior = options.reconstruct.prior;

@@ -42,7 +42,25 @@ PriorSet LoadPriors(const ReconstructOptions& options, const LabelSet& labels, i
   return priors;
 }
 
-LabelingProblem BuildProblem(const UnaryVolume& costs, PriorSet priors) {
+// The unary of a bottom voxel when ground lies below the grid: label i pays
+// φ(ground → i) for the face with normal +up (from the ground below into it).
+std::vector<float> GroundBelowCosts(const ReconstructOptions& options, const LabelSet& labels,
+                                    const PriorSet& priors, int up_axis) {
+  const int ground = labels.Find("ground");
+  if (!options.ground_below_grid || options.dataterm.kind != DataTermKind::kSemantic ||
+      ground < 0)
+    return {};
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  up[up_axis] = 1.0;
+  std::vector<float> out(labels.size(), 0.0f);
+  for (int i = 0; i < labels.size(); ++i)
+    if (i != ground) out[i] = static_cast<float>(priors.Cost(ground, i, up));
+  return out;
+}
+
+LabelingProblem BuildProblem(const UnaryVolume& costs, PriorSet priors,
+                             const std::vector<float>& bottom_costs) {
+  const int up_axis = costs.layout.spec().up_axis;
   LabelingProblem problem(costs.num_labels, std::move(priors));
   const BlockLayout& layout = costs.layout;
   for (int b = 0; b < layout.num_blocks(); ++b) {
@@ -54,8 +72,9 @@ LabelingProblem BuildProblem(const UnaryVolume& costs, PriorSet priors) {
         problem.SetActive(ijk, false);
         continue;
       }
+      const bool bottom = !bottom_costs.empty() && ijk[up_axis] == 0;
       for (int l = 0; l < costs.num_labels; ++l)
-        problem.SetDataCost(ijk, l, costs.BlockCosts(b, l)[v]);
+        problem.SetDataCost(ijk, l, costs.BlockCosts(b, l)[v] + (bottom ? bottom_costs[l] : 0.0f));
     }
   }
   return problem;
@@ -98,6 +117,7 @@ nlohmann::json WriteMeshes(const LabeledVolume& volume, const fs::path& dir, boo
 // warm-started from the one before; returns the initial primal for `spec`.
 std::vector<float> CoarseWarmStart(const Dataset& dataset, const GridSpec& spec,
                                    const ReconstructOptions& options, const PriorSet& priors,
+                                   const std::vector<float>& bottom_costs,
                                    nlohmann::json* summary) {
   std::vector<GridSpec> specs{spec};
   for (int l = 0; l < options.coarse_levels; ++l) specs.push_back(CoarserGrid(specs.back()));
@@ -105,7 +125,7 @@ std::vector<float> CoarseWarmStart(const Dataset& dataset, const GridSpec& spec,
   *summary = nlohmann::json::array();
   for (int l = options.coarse_levels; l >= 1; --l) {
     const UnaryVolume costs = AccumulateUnaries(dataset, specs[l], options.dataterm);
-    const LabelingProblem problem = BuildProblem(costs, priors);
+    const LabelingProblem problem = BuildProblem(costs, priors, bottom_costs);
     SolverOptions solver = options.solver;
     solver.max_iterations = options.coarse_iterations;
     solver.checkpoint_interval = 0;
@@ -194,16 +214,18 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
     summary["dataterm_stats"] = StatsJson(costs.stats);
     const fs::path checkpoint = out_dir / "checkpoint.solver";
     const bool resuming = options.resume && fs::exists(checkpoint);
+    const std::vector<float> bottom_costs =
+        GroundBelowCosts(options, labels, *priors, spec.up_axis);
     std::vector<float> warm;
     if (options.coarse_levels > 0 && !resuming) {
       ScopedTimer t("coarse", timers);
       nlohmann::json levels;
-      warm = CoarseWarmStart(dataset, spec, options, *priors, &levels);
+      warm = CoarseWarmStart(dataset, spec, options, *priors, bottom_costs, &levels);
       summary["coarse_levels"] = levels;
     }
     LabelingProblem problem = [&] {
       ScopedTimer t("problem", timers);
-      return BuildProblem(costs, std::move(*priors));
+      return BuildProblem(costs, std::move(*priors), bottom_costs);
     }();
     SolverOptions solver = options.solver;
     solver.initial_primal = std::move(warm);

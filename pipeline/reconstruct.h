@@ -40,6 +40,13 @@ struct ReconstructOptions {
   // Weight of the built-in priors: the cost of one voxel face of interface, in
   // units of one view's band cost β (> 0).
   double smoothness = 1.5;
+  // Semantic term with a "ground" label: treat the region below the grid's
+  // bottom face (along the up axis) as ground, i.e. the bottom voxels pay the
+  // prior's cost of the face between them and ground underneath. The grid
+  // would otherwise have a free (Neumann) boundary there, so that ground which
+  // no camera sees along the grid's edges costs more as ground (its top face)
+  // than as free space, and unseen ROI corners came out empty.
+  bool ground_below_grid = true;
   // Solver options; checkpoint_path / resume_from are set by Reconstruct.
   SolverOptions solver;
   // Coarse-to-fine warm start (pipeline/coarse_to_fine.h): solve first on

@@ -47,6 +47,7 @@ nlohmann::json ReconstructOptions::ToJson() const {
             {"point_margin", grid.point_margin}}},
           {"prior", prior},
           {"smoothness", smoothness},
+          {"ground_below_grid", ground_below_grid},
           {"solver",
            {{"max_iterations", solver.max_iterations},
             {"gap_tolerance", solver.gap_tolerance},

@@ -80,6 +80,42 @@ TEST(DataTerms, TvFluxBandOnOneRayMatchesHandComputedCosts) {
   EXPECT_EQ(costs.stats.valid_depth, 16 * 12);
 }
 
+TEST(DataTerms, BandWidensWithTheDepthNoiseModel) {
+  // σ(d) = 0.02 · 2.05² = 0.084 m; 2σ = 0.168 m is wider than the 1-voxel
+  // floor (0.1 m): band [1.882, 2.218]. Hand-computed for the plane at 2.05 m.
+  PlaneScene scene(2.05);
+  DataTermOptions options;
+  options.kind = DataTermKind::kTvFlux;
+  options.band_voxels = 1;
+  options.depth_sigma_per_m2 = 0.02;
+  options.band_sigmas = 2;
+  options.free_space_weight = 0.05;
+  const double half = 2 * 0.02 * 2.05 * 2.05;
+  EXPECT_NEAR(options.BandM(2.05, 0.1), half, 1e-12);
+  EXPECT_NEAR(options.BandM(0.5, 0.1), 0.1, 1e-12);  // near: the voxel floor
+  UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  for (int k = 10; k < scene.spec.dims.z(); ++k) {
+    const double z = 0.05 + 0.1 * k;
+    float expect_free = 0, expect_occ = 0;
+    if (z < 2.05 - half) {
+      expect_free = -0.05f;
+    } else if (z < 2.05 - 1e-9) {
+      expect_occ = 1.0f;
+    } else if (z <= 2.05 + half) {
+      expect_occ = -1.0f;
+    }
+    EXPECT_NEAR(costs.Cost({4, 3, k}, 0), expect_free, 1e-6) << "k=" << k;
+    EXPECT_NEAR(costs.Cost({4, 3, k}, 1), expect_occ, 1e-6) << "k=" << k;
+  }
+  // k = 19 (z = 1.95) is 1 voxel in front: in the widened band, not carved.
+  EXPECT_NEAR(costs.Cost({4, 3, 19}, 1), 1.0f, 1e-6);
+  EXPECT_NEAR(costs.Cost({4, 3, 19}, 0), 0.0f, 1e-6);
+  std::string why;
+  options.depth_sigma_per_m2 = -1;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("depth_sigma_per_m2 = -1"), std::string::npos) << why;
+}
+
 TEST(DataTerms, SemanticClassCostsGoBehindTheSurface) {
   PlaneScene scene(2.05);
   scene.AddScores({0.1f, 0.6f, 0.3f, 0.0f, 0.0f});
@@ -254,24 +290,36 @@ TEST(DataTerms, OptionsNameTheBadField) {
 
 TEST(Tsdf, PlaneGivesTheClosedFormTruncatedDistance) {
   PlaneScene scene(2.05);
-  DataTermOptions options;
-  options.tsdf_truncation_voxels = 2.5;
-  TsdfVolume tsdf = IntegrateTsdf(scene.dataset, scene.spec, options);
-  for (int k = 0; k < scene.spec.dims.z(); ++k) {
-    const double z = 0.05 + 0.1 * k, sdf = 2.05 - z;
-    const auto [b, v] = tsdf.layout.Locate({5, 4, k});
-    const size_t i = static_cast<size_t>(b) * kDataBlockVoxels + v;
-    if (std::abs(sdf) <= 0.25) {
-      EXPECT_NEAR(tsdf.tsdf[i], sdf / 0.25, 1e-5) << k;
-      EXPECT_EQ(tsdf.weight[i], 1.0f);
-    } else {
-      EXPECT_EQ(tsdf.weight[i], 0.0f) << k;
+  for (const bool carve : {false, true}) {
+    DataTermOptions options;
+    options.tsdf_truncation_voxels = 2.5;
+    options.tsdf_space_carving = carve;
+    TsdfVolume tsdf = IntegrateTsdf(scene.dataset, scene.spec, options);
+    for (int k = 0; k < scene.spec.dims.z(); ++k) {
+      const double z = 0.05 + 0.1 * k, sdf = 2.05 - z;
+      const auto [b, v] = tsdf.layout.Locate({5, 4, k});
+      const size_t i = static_cast<size_t>(b) * kDataBlockVoxels + v;
+      if (std::abs(sdf) <= 0.25) {
+        EXPECT_NEAR(tsdf.tsdf[i], sdf / 0.25, 1e-5) << k;
+        EXPECT_EQ(tsdf.weight[i], 1.0f);
+      } else if (sdf > 0.25 && carve) {
+        // Carved: in front of the band, observed free at the truncated +1
+        // (k = 0, z = 0.05, projects to u = 8 + 8 · 0.05 / z = 16: outside).
+        if (k == 0) continue;
+        EXPECT_EQ(tsdf.tsdf[i], 1.0f) << k;
+        EXPECT_EQ(tsdf.weight[i], 1.0f) << k;
+      } else {
+        EXPECT_EQ(tsdf.weight[i], 0.0f) << k;
+      }
     }
+    LabeledVolume volume = TsdfToVolume(tsdf);
+    EXPECT_EQ(volume.GetLabel({5, 4, 2}), 0) << carve;
+    EXPECT_EQ(volume.GetLabel({5, 4, 19}), 0) << carve;
+    EXPECT_EQ(volume.GetLabel({5, 4, 21}), 1) << carve;
+    // Behind the band nothing was observed: occupied only when carved (no
+    // view saw through it), free otherwise.
+    EXPECT_EQ(volume.GetLabel({5, 4, 30}), carve ? 1 : 0) << carve;
   }
-  LabeledVolume volume = TsdfToVolume(tsdf);
-  EXPECT_EQ(volume.GetLabel({5, 4, 19}), 0);
-  EXPECT_EQ(volume.GetLabel({5, 4, 21}), 1);
-  EXPECT_EQ(volume.GetLabel({5, 4, 30}), 0);  // unobserved: not occupied
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include "pipeline/reconstruct.h"
 #include "pipeline/memory_estimate.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -180,6 +182,75 @@ TEST_F(ReconstructTest, MemoryEstimateMatchesTheSolverAndGuardsTheLimit) {
     EXPECT_NE(what.find("--voxel-size"), std::string::npos) << what;
   }
   EXPECT_FALSE(std::filesystem::exists(refused.path() / "out" / "labels.vdb"));
+}
+
+// A ground plane (z = 0) seen from 10 m straight above by one camera whose
+// footprint covers x in [0, 10] of a grid over x in [0, 20]; a second camera
+// at z = 0.5 sees only sky over the strip x > 10 (like the town's ROI corners:
+// the air above is seen free, the ground under it by no view). With a free
+// boundary below the grid, ending the ground at the footprint (a wall of 4
+// voxels x 20 = 80 faces) is cheaper than its top over the strip (20 x 20 =
+// 400 faces), so the strip comes out free; with ground below the grid, free
+// there also pays the 400 bottom faces and the ground runs on.
+TEST(GroundBelowGrid, UnseenGroundAlongTheGridEdgeRunsOn) {
+  testing::ScratchDir dir;
+  Dataset dataset;
+  dataset.source = dir.path();
+  dataset.labels = LabelSet::DefaultUrban();
+  dataset.up = Eigen::Vector3d::UnitZ();
+  dataset.roi = Eigen::AlignedBox3d(Eigen::Vector3d(0, 5, -2), Eigen::Vector3d(20, 15, 2));
+  dataset.cameras[1] = Camera::Create(CameraModel::kPinhole, 20, 20, {20.0, 20.0, 10.0, 10.0});
+  View view;
+  view.image_id = 1;
+  view.name = "top.png";
+  view.camera_id = 1;
+  const Eigen::Matrix3d r = Eigen::Vector3d(1, -1, -1).asDiagonal();  // looking down
+  view.cam_from_world = Rigid3d::FromRt(r, -r * Eigen::Vector3d(5, 10, 10));
+  view.depth_path = dir / "top.depth.exr";
+  WriteDepthMap(view.depth_path, FloatImage(20, 20, {"Z"}, 10.0f));
+  view.scores_path = dir / "top.scores.exr";
+  FloatImage scores(20, 20, {"sky", "ground", "building", "vegetation", "clutter"});
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x)
+      for (int c = 0; c < 5; ++c) scores.at(x, y, c) = c == 1 ? 0.9f : 0.025f;
+  WriteScoreMap(view.scores_path, scores);
+  dataset.views.push_back(view);
+  // Sky camera: looking along +x from (0.2, 10, 0.5), pitched up by the half
+  // field of view (26.6 deg) so that its lowest row is horizontal.
+  View sky = view;
+  sky.image_id = 2;
+  sky.name = "sky.png";
+  const double t = std::atan(0.5);
+  Eigen::Matrix3d rs;
+  rs.row(0) = Eigen::Vector3d(0, -1, 0);                             // right
+  rs.row(1) = Eigen::Vector3d(std::sin(t), 0, -std::cos(t));         // down
+  rs.row(2) = Eigen::Vector3d(std::cos(t), 0, std::sin(t));          // forward
+  sky.cam_from_world = Rigid3d::FromRt(rs, -rs * Eigen::Vector3d(0.2, 10, 0.5));
+  sky.depth_path = dir / "sky.depth.exr";
+  WriteDepthMap(sky.depth_path, FloatImage(20, 20, {"Z"}, 0.0f));
+  sky.scores_path = dir / "sky.scores.exr";
+  FloatImage sky_scores(20, 20, {"sky", "ground", "building", "vegetation", "clutter"});
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x)
+      for (int c = 0; c < 5; ++c) sky_scores.at(x, y, c) = c == 0 ? 0.9f : 0.025f;
+  WriteScoreMap(sky.scores_path, sky_scores);
+  dataset.views.push_back(sky);
+
+  ReconstructOptions options = FastOptions();
+  options.write_slices = false;
+  options.solver.max_iterations = 400;
+  for (const bool below : {true, false}) {
+    options.ground_below_grid = below;
+    testing::ScratchDir out;
+    const LabeledVolume v = Reconstruct(dataset, out.path(), options).volume;
+    ASSERT_EQ(v.spec().dims, Eigen::Vector3i(40, 20, 8));
+    // Seen: ground below z = 0 (voxel k = 1 spans [-1.5, -1]), free above.
+    EXPECT_EQ(v.GetLabel({10, 10, 1}), 1) << below;
+    EXPECT_EQ(v.GetLabel({10, 10, 6}), 0) << below;
+    // Unseen strip near the far edge.
+    EXPECT_EQ(v.GetLabel({36, 10, 1}), below ? 1 : 0) << below;
+    EXPECT_EQ(v.GetLabel({36, 10, 6}), 0) << below;
+  }
 }
 
 }  // namespace
