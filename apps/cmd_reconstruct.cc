@@ -11,6 +11,7 @@
 #include "apps/command.h"
 #include "engine/core/errors.h"
 #include "engine/dataset/load_dataset.h"
+#include "pipeline/photo_reconstruct.h"
 #include "pipeline/reconstruct.h"
 
 namespace semrec::app {
@@ -26,10 +27,60 @@ struct ReconstructCommandOptions {
   std::vector<double> roi;         // xmin ymin zmin xmax ymax zmax (world units); empty = dataset's
   double max_memory_gb = 0;        // memory limit in GiB; 0 = 80% of physical memory
   ReconstructOptions pipeline;
+  // Photos (pipeline/photo_reconstruct.h): used when `dataset` is a folder of
+  // images or a photo workspace.
+  PhotoReconstructOptions photos;
+  std::string matcher = "auto";
+  std::vector<double> up;          // given up direction (3 numbers); empty = estimate
+  std::vector<double> depth_range;  // stereo depth range in metres (2 numbers); empty = automatic
 };
 
+// `semrec reconstruct IMAGES --out WS` or `semrec reconstruct WS`.
+void RunPhotoReconstruct(ReconstructCommandOptions& opts, bool continuing) {
+  PhotoReconstructOptions& p = opts.photos;
+  if (continuing) {
+    if (!opts.out.empty() && opts.out != opts.dataset)
+      throw ValueError(fmt::format("{} is a photo workspace: continue it without --out (got --out {})",
+                                   opts.dataset, opts.out));
+    p.workspace = opts.dataset;
+  } else {
+    if (opts.out.empty()) throw ValueError("reconstruct: --out WS is required for a folder of photos");
+    p.images = opts.dataset;
+    p.workspace = opts.out;
+  }
+  p.colmap.matcher = ParseMatcherKind(opts.matcher);
+  if (!opts.up.empty()) {
+    if (opts.up.size() != 3) throw ValueError(fmt::format("--up needs 3 numbers, got {}", opts.up.size()));
+    p.scene.up = Eigen::Vector3d(opts.up[0], opts.up[1], opts.up[2]);
+  }
+  if (!opts.depth_range.empty()) {
+    if (opts.depth_range.size() != 2)
+      throw ValueError(fmt::format("--depth-range needs 2 numbers, got {}", opts.depth_range.size()));
+    p.stereo.min_depth_m = opts.depth_range[0];
+    p.stereo.max_depth_m = opts.depth_range[1];
+  }
+  if (!opts.pipeline.grid.roi.isEmpty()) p.scene.roi = opts.pipeline.grid.roi;  // in the aligned frame
+  p.fusion = opts.pipeline;
+  p.cancel_flag = &g_interrupted;
+  auto previous = std::signal(SIGINT, OnInterrupt);
+  PhotoReconstructResult result;
+  try {
+    result = ReconstructPhotos(p);
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    throw;
+  }
+  std::signal(SIGINT, previous);
+  fmt::print("workspace {}: {} views; model in {}/model\n", result.workspace.string(), result.dataset.views.size(),
+             result.workspace.string());
+  for (const auto& [stage, secs] : result.stage_seconds.items())
+    fmt::print("  {:<8} {}\n", stage, secs.is_number() ? fmt::format("{:.1f} s", secs.get<double>()) : secs.get<std::string>());
+  if (result.summary.contains("voxels_per_label"))
+    for (const auto& [name, count] : result.summary["voxels_per_label"].items())
+      fmt::print("  {:<12} {:>10} voxels\n", name, count.get<long long>());
+}
+
 void RunReconstruct(ReconstructCommandOptions& opts) {
-  if (opts.out.empty()) throw ValueError("reconstruct: --out is required");
   opts.pipeline.dataterm.kind = ParseDataTermKind(opts.dataterm);
   if (!opts.roi.empty()) {
     if (opts.roi.size() != 6)
@@ -42,6 +93,12 @@ void RunReconstruct(ReconstructCommandOptions& opts) {
     throw ValueError(fmt::format("--max-memory-gb = {} must be >= 0", opts.max_memory_gb));
   opts.pipeline.max_memory_bytes =
       static_cast<std::int64_t>(opts.max_memory_gb * 1024.0 * 1024.0 * 1024.0);
+  const ReconstructInput input = DetectReconstructInput(opts.dataset);
+  if (input != ReconstructInput::kDataset) {
+    RunPhotoReconstruct(opts, input == ReconstructInput::kPhotoWorkspace);
+    return;
+  }
+  if (opts.out.empty()) throw ValueError("reconstruct: --out is required");
   std::string why;
   if (!opts.pipeline.Check(&why)) throw ValueError(why);
   const Dataset dataset = LoadDataset(opts.dataset);
@@ -69,9 +126,37 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   ReconstructOptions& p = opts->pipeline;
   CLI::App* sub = app.add_subcommand(
       "reconstruct", "Fuse depth maps and class scores of a dataset into a labelled volume");
-  sub->add_option("dataset", opts->dataset, "Dataset with depth maps (and class scores)")
+  sub->add_option("dataset", opts->dataset,
+                  "Dataset with depth maps (and class scores), a folder of photos, or a photo workspace to continue")
       ->required();
-  sub->add_option("--out", opts->out, "Output folder")->required();
+  sub->add_option("--out", opts->out, "Output folder (the workspace, for photos)");
+  PhotoReconstructOptions& ph = opts->photos;
+  sub->add_option("--model", ph.model, "Photos: given poses (COLMAP model, *_par.txt, Strecha cameras) instead of SfM");
+  sub->add_option("--network", ph.scores.model, "Photos: network description JSON (mvs/models/*.json)");
+  sub->add_option("--network-dir", ph.scores.model_dir, "Photos: folder of the ONNX file (default: SEMREC_MODELS, ...)");
+  sub->add_option("--colmap", ph.colmap.colmap_path, "Photos: the COLMAP executable")->capture_default_str();
+  sub->add_option("--matcher", opts->matcher, "Photos: auto, sequential or exhaustive")
+      ->check(CLI::IsMember({"auto", "sequential", "exhaustive"}))
+      ->capture_default_str();
+  sub->add_option("--camera-model", ph.colmap.camera_model, "Photos: COLMAP camera model")->capture_default_str();
+  sub->add_option("--colmap-threads", ph.colmap.num_threads, "Photos: COLMAP threads (-1 = all)")
+      ->capture_default_str();
+  sub->add_option("--max-image-size", ph.colmap.max_image_size_px, "Photos: longest side for SIFT, pixels")
+      ->capture_default_str();
+  sub->add_option("--image-size", ph.max_image_size_px,
+                  "Photos: longer side of the images stereo and fusion use (0 = full size)")
+      ->capture_default_str();
+  sub->add_option("--up", opts->up, "Photos: up direction x y z in the poses' frame (default: estimated)")
+      ->expected(3);
+  sub->add_option("--camera-height", ph.scene.camera_height_m,
+                  "Photos: camera height above the ground in metres, sets the scale (0 = unknown)")
+      ->capture_default_str();
+  sub->add_option("--depth-range", opts->depth_range,
+                  "Photos: stereo depth range MIN MAX in metres (default: from the sparse points)")
+      ->expected(2);
+  sub->add_option("--planes", ph.stereo.num_planes, "Photos: stereo planes per sweep direction")
+      ->capture_default_str();
+  sub->add_option("--neighbors", ph.stereo.num_neighbors, "Photos: stereo neighbour views")->capture_default_str();
   sub->add_option("--dataterm", opts->dataterm, "tsdf, tvflux or semantic")
       ->check(CLI::IsMember({"tsdf", "tvflux", "semantic"}))
       ->capture_default_str();

@@ -5,6 +5,9 @@
 #include <string>
 #include <system_error>
 
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
 #include "engine/core/errors.h"
 
 namespace semrec {
@@ -34,6 +37,21 @@ std::vector<std::filesystem::path> ListImages(const std::filesystem::path& dir) 
   std::sort(images.begin(), images.end(),
             [](const fs::path& a, const fs::path& b) { return a.filename() < b.filename(); });
   return images;
+}
+
+void CheckImagesReadable(const std::vector<std::filesystem::path>& images) {
+  std::vector<std::filesystem::path> bad;
+  for (const std::filesystem::path& image : images) {
+    // Reduced greyscale decoding reads a JPEG at 1/8 of its size: the whole
+    // stream is still parsed, at a fraction of the cost.
+    const cv::Mat m = cv::imread(image.string(), cv::IMREAD_REDUCED_GRAYSCALE_8);
+    if (m.empty()) bad.push_back(image);
+  }
+  if (bad.empty()) return;
+  throw IoError(bad.front(), bad.size() == 1
+                                 ? std::string("cannot be decoded as an image")
+                                 : fmt::format("cannot be decoded as an image ({} more of the {} images cannot either)",
+                                               bad.size() - 1, images.size()));
 }
 
 }  // namespace semrec

@@ -3,6 +3,7 @@
 //
 //   std::vector<std::filesystem::path> photos = ListImages("photos/");
 //   // photos/0001.jpg, photos/0002.jpg, ... (throws IoError when empty)
+//   CheckImagesReadable(photos);   // IoError naming the files OpenCV cannot decode
 #pragma once
 
 #include <filesystem>
@@ -18,5 +19,10 @@ bool IsImageFileName(const std::filesystem::path& path);
 // Throws IoError naming `dir` when it does not exist, is not a directory,
 // cannot be listed, or holds no image file.
 std::vector<std::filesystem::path> ListImages(const std::filesystem::path& dir);
+
+// Decodes every image (at reduced size where the codec allows) and throws
+// IoError naming the first unreadable file and how many others are unreadable,
+// so that a broken photo fails before minutes of SfM rather than inside it.
+void CheckImagesReadable(const std::vector<std::filesystem::path>& images);
 
 }  // namespace semrec

@@ -1,0 +1,308 @@
+#include "pipeline/photo_reconstruct.h"
+
+#include <chrono>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/errors.h"
+#include "engine/core/log.h"
+#include "engine/dataset/colmap_model.h"
+#include "engine/dataset/load_dataset.h"
+#include "engine/dataset/semrec_dataset.h"
+#include "mvs/sfm/depth_roi.h"
+#include "mvs/sfm/image_folder.h"
+#include "mvs/sfm/posed_dataset.h"
+#include "mvs/stereo/depth_maps.h"
+#include "pipeline/photo_workspace.h"
+
+namespace semrec {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+double Since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+json Vec(const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; }
+
+json PosesSignature(const PhotoReconstructOptions& o, const PhotoWorkspace& ws) {
+  if (!ws.model().empty()) return {{"model", ws.model().string()}};
+  const ColmapOptions& c = o.colmap;
+  return {{"camera_model", c.camera_model},         {"single_camera", c.single_camera},
+          {"matcher", MatcherKindName(c.matcher)},  {"exhaustive_max_images", c.exhaustive_max_images},
+          {"sequential_overlap", c.sequential_overlap}, {"max_image_size_px", c.max_image_size_px},
+          {"max_num_features", c.max_num_features}, {"min_registered_images", c.min_registered_images}};
+}
+
+json SceneSignature(const SceneFrameOptions& s) {
+  return {{"up", s.up ? Vec(*s.up) : json(nullptr)},
+          {"align_up", s.align_up},
+          {"ground_max_tilt_deg", s.ground_max_tilt_deg},
+          {"ground_inlier_share", s.ground_inlier_share},
+          {"min_ground_support", s.min_ground_support},
+          {"ransac_iterations", s.ransac_iterations},
+          {"roi", s.roi.isEmpty() ? json(nullptr) : json{Vec(s.roi.min()), Vec(s.roi.max())}},
+          {"roi_percentile", s.roi_percentile},
+          {"roi_margin", s.roi_margin},
+          {"scale_m_per_unit", s.scale_m_per_unit},
+          {"camera_height_m", s.camera_height_m}};
+}
+
+json StereoSignature(const PlaneSweepOptions& s) {
+  return {{"window_px", s.window_px},
+          {"num_planes", s.num_planes},
+          {"num_neighbors", s.num_neighbors},
+          {"best_k", s.best_k},
+          {"min_texture_std", s.min_texture_std},
+          {"sweep", {s.sweep_fronto_parallel, s.sweep_ground}},
+          {"depth_m", {s.min_depth_m, s.max_depth_m}},
+          {"depth_percentiles", {s.depth_percentile_low, s.depth_percentile_high, s.depth_margin}},
+          {"max_cost", s.max_cost},
+          {"min_confidence", s.min_confidence},
+          {"consistency", {s.min_consistent_views, s.consistency_rel_depth}},
+          {"speckle", {s.speckle_max_px, s.speckle_rel_depth}}};
+}
+
+json ScoresSignature(const ScoreOptions& s) {
+  return {{"model", s.model.string()},           {"from_labels", s.from_labels.string()},
+          {"from_scores", s.from_scores.string()}, {"label_map", s.label_map.string()},
+          {"label_confidence", s.label_confidence}, {"half_float", s.half_float}};
+}
+
+bool HasScoreSource(const ScoreOptions& s) {
+  return !s.model.empty() || !s.from_labels.empty() || !s.from_scores.empty();
+}
+
+// The posed, undistorted views: COLMAP's SfM result, or the given model
+// (undistorted through COLMAP when its cameras have distortion).
+Dataset LoadPoses(const PhotoReconstructOptions& o, const PhotoWorkspace& ws) {
+  if (ws.model().empty()) {
+    ColmapRunner colmap(ws.colmap_dir(), ws.images(), o.colmap);
+    const fs::path undistorted = colmap.Run();
+    return ReadColmapModel(undistorted / "sparse", undistorted / "images");
+  }
+  Dataset given = LoadDataset(ws.model());
+  for (View& v : given.views) v.image_path = ws.images() / v.name;
+  given.image_dir = ws.images();
+  if (static_cast<int>(given.views.size()) < o.colmap.min_registered_images)
+    throw ValueError(fmt::format("model {} has {} posed images; at least {} are needed", ws.model().string(),
+                                 given.views.size(), o.colmap.min_registered_images));
+  if (HasOnlyPinholeCameras(given)) return given;
+  if (given.source_format.rfind("colmap", 0) != 0)
+    throw ValueError(fmt::format("model {} ({}) has lens distortion, which only COLMAP models may have here",
+                                 ws.model().string(), given.source_format));
+  SEMREC_LOG_INFO("model {} has lens distortion: undistorting with COLMAP", ws.model().string());
+  ColmapRunner colmap(ws.colmap_dir(), ws.images(), o.colmap);
+  const fs::path model_dir = DetectColmapModel(ws.model()) ? ws.model() : given.source;
+  const fs::path undistorted = colmap.Undistort(model_dir);
+  return ReadColmapModel(undistorted / "sparse", undistorted / "images");
+}
+
+void RemoveMaps(const fs::path& dataset_dir) {
+  for (MapKind kind : {MapKind::kDepth, MapKind::kConfidence, MapKind::kScores}) {
+    std::error_code ec;
+    fs::remove_all(dataset_dir / std::string(MapFolderName(kind)), ec);
+  }
+}
+
+void CheckCancel(const std::atomic<bool>* flag, const char* stage) {
+  if (flag && flag->load()) throw CancelledError(fmt::format("cancelled before stage '{}'", stage));
+}
+
+}  // namespace
+
+bool PhotoReconstructOptions::Check(std::string* why) const {
+  auto fail = [&](std::string m) {
+    if (why) *why = std::move(m);
+    return false;
+  };
+  std::string sub;
+  if (workspace.empty()) return fail("photo reconstruction needs a workspace folder (--out)");
+  if (!colmap.Check(&sub)) return fail(sub);
+  if (max_image_size_px != 0 && max_image_size_px < 64)
+    return fail(fmt::format("max_image_size_px = {} must be 0 (keep) or >= 64", max_image_size_px));
+  if (!scene.Check(&sub)) return fail(sub);
+  if (!stereo.Check(&sub)) return fail("stereo: " + sub);
+  if (HasScoreSource(scores) && !scores.Check(&sub)) return fail("scores: " + sub);
+  if (!fusion.Check(&sub)) return fail(sub);
+  if (fusion.dataterm.kind == DataTermKind::kSemantic && !HasScoreSource(scores))
+    return fail("the semantic data term needs class scores: give a network description (--network FILE.json) "
+                "or imported labels / scores, or choose --dataterm tsdf or tvflux");
+  return true;
+}
+
+bool IsPhotoWorkspace(const fs::path& path) { return PhotoWorkspace::IsWorkspace(path); }
+
+ReconstructInput DetectReconstructInput(const fs::path& path) {
+  if (PhotoWorkspace::IsWorkspace(path)) return ReconstructInput::kPhotoWorkspace;
+  std::error_code ec;
+  if (!fs::is_directory(path, ec)) return ReconstructInput::kDataset;
+  for (const char* marker : {"dataset.json", "cameras.txt", "cameras.bin", "sparse", "gt_dense_cameras"})
+    if (fs::exists(path / marker, ec)) return ReconstructInput::kDataset;
+  for (const fs::directory_entry& e : fs::directory_iterator(path, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 8 && name.substr(name.size() - 8) == "_par.txt") return ReconstructInput::kDataset;
+    if (e.path().extension() == ".camera") return ReconstructInput::kDataset;
+  }
+  for (const fs::directory_entry& e : fs::directory_iterator(path, ec))
+    if (e.is_regular_file(ec) && IsImageFileName(e.path())) return ReconstructInput::kPhotoFolder;
+  return ReconstructInput::kDataset;
+}
+
+PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options) {
+  PhotoReconstructOptions o = options;
+  const bool existing = PhotoWorkspace::IsWorkspace(o.workspace);
+  if (existing && !HasScoreSource(o.scores)) {
+    // Continuing without naming the scores again: keep the ones it was made with.
+    const json stages = PhotoWorkspace::Open(o.workspace).Stages();
+    if (stages.contains("scores")) {
+      const json& sig = stages["scores"]["signature"];
+      o.scores.model = sig.value("model", "");
+      o.scores.from_labels = sig.value("from_labels", "");
+      o.scores.from_scores = sig.value("from_scores", "");
+      o.scores.label_map = sig.value("label_map", "");
+      o.scores.label_confidence = sig.value("label_confidence", o.scores.label_confidence);
+      o.scores.half_float = sig.value("half_float", o.scores.half_float);
+    }
+  }
+  std::string why;
+  if (!o.Check(&why)) throw ValueError(why);
+  fs::path images = o.images;
+  if (images.empty() && !existing && !o.model.empty()) images = LoadDataset(o.model).image_dir;
+  if (images.empty() && !existing)
+    throw ValueError(fmt::format("{} is not a photo workspace, and no image folder was given", o.workspace.string()));
+
+  // Inputs are checked before anything is written, so a bad folder leaves no workspace behind.
+  const bool poses_needed = !existing || !PhotoWorkspace::Open(o.workspace).Stages().contains("dataset");
+  if (poses_needed) {
+    const fs::path folder = images.empty() ? PhotoWorkspace::Open(o.workspace).images() : images;
+    const std::vector<fs::path> photos = ListImages(folder);
+    CheckImagesReadable(photos);
+    if (o.model.empty() && static_cast<int>(photos.size()) < o.colmap.min_registered_images)
+      throw ValueError(fmt::format("{} holds {} images; structure from motion needs at least {}", folder.string(),
+                                   photos.size(), o.colmap.min_registered_images));
+  }
+  PhotoWorkspace ws = images.empty() ? PhotoWorkspace::Open(o.workspace)
+                                     : PhotoWorkspace::Create(o.workspace, images, o.model);
+  SEMREC_LOG_INFO("photo workspace {} (images {}{})", ws.root().string(), ws.images().string(),
+                  ws.model().empty() ? ", poses by COLMAP" : ", poses from " + ws.model().string());
+  PhotoReconstructResult result;
+  result.workspace = ws.root();
+  json& seconds = result.stage_seconds;
+
+  // poses + dataset: the posed views only matter for writing the dataset folder.
+  const json poses_sig = PosesSignature(o, ws);
+  const json dataset_sig = {
+      {"poses", poses_sig}, {"scene", SceneSignature(o.scene)}, {"max_image_size_px", o.max_image_size_px}};
+  if (ws.StageDone("dataset", dataset_sig) && IsSemrecDataset(ws.dataset_dir())) {
+    seconds["poses"] = seconds["dataset"] = "cached";
+  } else {
+    CheckCancel(o.cancel_flag, "poses");
+    ws.ForgetFrom("poses");
+    auto start = std::chrono::steady_clock::now();
+    Dataset posed = LoadPoses(o, ws);
+    seconds["poses"] = Since(start);
+    ws.MarkStageDone("poses", poses_sig, seconds["poses"].get<double>());
+    start = std::chrono::steady_clock::now();
+    RemoveMaps(ws.dataset_dir());  // maps of other poses are stale
+    WritePosedDataset(std::move(posed), ws.dataset_dir(), o.scene, o.max_image_size_px);
+    seconds["dataset"] = Since(start);
+    ws.MarkStageDone("dataset", dataset_sig, seconds["dataset"].get<double>());
+  }
+
+  const json depth_sig = StereoSignature(o.stereo);
+  if (ws.StageDone("depth", depth_sig)) {
+    seconds["depth"] = "cached";
+  } else {
+    CheckCancel(o.cancel_flag, "depth");
+    const bool changed = ws.Stages().contains("depth");
+    ws.ForgetFrom("depth");
+    PlaneSweepOptions stereo = o.stereo;
+    stereo.overwrite = stereo.overwrite || changed;
+    const auto start = std::chrono::steady_clock::now();
+    // ComputeDepthMaps reports its own progress; the callback only relays Ctrl-C.
+    const DepthMapsSummary s =
+        ComputeDepthMaps(ReadSemrecDataset(ws.dataset_dir()), ws.dataset_dir(), stereo,
+                         [&](int, int) { return !(o.cancel_flag && o.cancel_flag->load()); });
+    SEMREC_LOG_INFO("depth maps: {} computed, {} kept, {} views without neighbours, {:.1f}% pixels with depth",
+                    s.computed, s.skipped, s.without_neighbors,
+                    s.total_px > 0 ? 100.0 * static_cast<double>(s.valid_px) / static_cast<double>(s.total_px) : 0.0);
+    Dataset with_depth = ReadSemrecDataset(ws.dataset_dir());
+    if (with_depth.roi.isEmpty()) {
+      // No sparse points (given calibrations): the depth maps bound the scene.
+      with_depth.roi = RoiFromDepthMaps(with_depth, o.scene.roi_percentile, o.scene.roi_margin);
+      if (with_depth.roi.isEmpty())
+        throw ValueError(fmt::format("no view of {} got a depth map; nothing bounds the scene (give --roi)",
+                                     ws.dataset_dir().string()));
+      SEMREC_LOG_INFO("region of interest from the depth maps: ({:.2f}, {:.2f}, {:.2f}) .. ({:.2f}, {:.2f}, {:.2f})",
+                      with_depth.roi.min().x(), with_depth.roi.min().y(), with_depth.roi.min().z(),
+                      with_depth.roi.max().x(), with_depth.roi.max().y(), with_depth.roi.max().z());
+      WriteSemrecDataset(with_depth, ws.dataset_dir());
+    }
+    seconds["depth"] = Since(start);
+    ws.MarkStageDone("depth", depth_sig, seconds["depth"].get<double>());
+  }
+
+  const json scores_sig = ScoresSignature(o.scores);
+  if (!HasScoreSource(o.scores)) {
+    seconds["scores"] = "none";
+  } else if (ws.StageDone("scores", scores_sig)) {
+    seconds["scores"] = "cached";
+  } else {
+    CheckCancel(o.cancel_flag, "scores");
+    const bool changed = ws.Stages().contains("scores");
+    ws.ForgetFrom("scores");
+    ScoreOptions scores = o.scores;
+    scores.overwrite = scores.overwrite || changed;
+    const auto start = std::chrono::steady_clock::now();
+    const Dataset d = ReadSemrecDataset(ws.dataset_dir());
+    Progress progress("class scores", d.views.size());
+    const ScoreSummary s = ComputeScoreMaps(d, ws.dataset_dir(), scores, &progress);
+    progress.Finish();
+    SEMREC_LOG_INFO("class scores: {} computed, {} kept ({})", s.computed, s.skipped,
+                    s.network.empty() ? "imported" : s.network.string());
+    seconds["scores"] = Since(start);
+    ws.MarkStageDone("scores", scores_sig, seconds["scores"].get<double>());
+  }
+
+  result.dataset = ReadSemrecDataset(ws.dataset_dir());
+  json fusion_sig = o.fusion.ToJson();
+  const fs::path summary_file = ws.model_dir() / "summary.json";
+  if (ws.StageDone("fusion", fusion_sig) && fs::exists(summary_file)) {
+    seconds["fusion"] = "cached";
+  } else {
+    CheckCancel(o.cancel_flag, "fusion");
+    ws.ForgetFrom("fusion");
+    ReconstructOptions fusion = o.fusion;
+    // Resume the solver only from a checkpoint made with these very options.
+    const fs::path started = ws.model_dir() / "fusion_options.json";
+    const fs::path checkpoint = ws.model_dir() / "checkpoint.solver";
+    const bool same = fs::exists(started) && ReadFileToString(started) == fusion_sig.dump() + "\n";
+    std::error_code ec;
+    if (!same) fs::remove(checkpoint, ec);
+    fusion.resume = fusion.resume || (same && fs::exists(checkpoint));
+    WriteTextFileAtomically(started, fusion_sig.dump() + "\n");
+    fusion.cancel_flag = o.cancel_flag;
+    const auto start = std::chrono::steady_clock::now();
+    // Views stereo could not match (no neighbour) carry no evidence: fuse the others.
+    Dataset fused = result.dataset;
+    std::erase_if(fused.views, [](const View& v) { return v.depth_path.empty(); });
+    if (fused.views.size() < result.dataset.views.size())
+      SEMREC_LOG_WARN("fusion: {} of {} views have no depth map and are left out",
+                      result.dataset.views.size() - fused.views.size(), result.dataset.views.size());
+    if (fused.views.empty())
+      throw ValueError(fmt::format("no view of {} has a depth map: nothing to fuse", ws.dataset_dir().string()));
+    Reconstruct(fused, ws.model_dir(), fusion);
+    seconds["fusion"] = Since(start);
+    ws.MarkStageDone("fusion", fusion_sig, seconds["fusion"].get<double>());
+  }
+  result.summary = json::parse(ReadFileToString(summary_file), nullptr, /*allow_exceptions=*/false);
+  SEMREC_LOG_INFO("photo reconstruction stages: {}", seconds.dump());
+  return result;
+}
+
+}  // namespace semrec

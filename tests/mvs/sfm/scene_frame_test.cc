@@ -1,0 +1,154 @@
+#include "mvs/sfm/scene_frame.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "engine/core/errors.h"
+
+namespace semrec {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// A street-like scene in a "true" frame with +z up (ground z = 0, a facade at
+// y = 8), then moved by a random rotation and translation: what SfM gives.
+struct Scene {
+  Dataset dataset;
+  Eigen::Vector3d true_up_input;  // +z of the true frame, in the input frame
+  double unit_per_m;              // input units per metre
+};
+
+Scene MakeScene(bool with_ground, double camera_tilt_deg) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Quaterniond r_in(Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -0.8, 0.5).normalized()));
+  const Eigen::Vector3d t_in(4.0, -2.0, 7.0);
+  const double s = 0.37;  // input units per metre
+  auto to_input = [&](const Eigen::Vector3d& x) -> Eigen::Vector3d { return s * (r_in * x) + t_in; };
+  Scene scene;
+  scene.true_up_input = r_in * Eigen::Vector3d::UnitZ();
+  scene.unit_per_m = s;
+  Dataset& d = scene.dataset;
+  d.cameras[1] = Camera::Create(CameraModel::kPinhole, 640, 480, {500, 500, 320, 240});
+  for (int i = 0; i < 20; ++i) {
+    // Cameras 1.5 m above the ground driving along x, looking along +y, each
+    // pitched and rolled by up to camera_tilt_deg.
+    const Eigen::Vector3d centre(0.5 * i, 0.0, 1.5);
+    const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(camera_tilt_deg * kDeg * u(rng), Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(camera_tilt_deg * kDeg * u(rng), Eigen::Vector3d::UnitY()))
+                                     .toRotationMatrix();
+    Eigen::Matrix3d world_from_cam;  // columns: camera x (right), y (down), z (forward)
+    world_from_cam.col(0) = Eigen::Vector3d(1, 0, 0);
+    world_from_cam.col(1) = Eigen::Vector3d(0, 0, -1);
+    world_from_cam.col(2) = Eigen::Vector3d(0, 1, 0);
+    world_from_cam = tilt * world_from_cam;
+    const Eigen::Matrix3d in_from_cam = r_in.toRotationMatrix() * world_from_cam;
+    View v;
+    v.image_id = static_cast<std::uint32_t>(i + 1);
+    v.name = fmt::format("f{}.png", i);
+    v.camera_id = 1;
+    v.cam_from_world = Rigid3d::FromRt(in_from_cam.transpose(), -in_from_cam.transpose() * to_input(centre));
+    d.views.push_back(v);
+  }
+  std::uint64_t id = 1;
+  auto add = [&](const Eigen::Vector3d& x) {
+    SparsePoint p;
+    p.id = id++;
+    p.xyz = to_input(x);
+    d.points.push_back(p);
+  };
+  for (int i = 0; i < 1500; ++i) add({5 + 6 * u(rng), 8.0 + 0.02 * u(rng), 3 + 3 * u(rng)});  // facade
+  if (with_ground)
+    for (int i = 0; i < 800; ++i) add({5 + 6 * u(rng), 4 + 4 * u(rng), 0.01 * u(rng)});  // road
+  for (int i = 0; i < 200; ++i) add({5 + 6 * u(rng), 4 + 4 * u(rng), 3 + 3 * u(rng)});  // clutter
+  for (int i = 0; i < 10; ++i) add({500 * u(rng), 500 * u(rng), 500 * u(rng)});          // gross outliers
+  return scene;
+}
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) / kDeg;
+}
+
+TEST(SceneFrame, GroundPlaneGivesUpMoreExactlyThanTiltedCameras) {
+  const Scene scene = MakeScene(/*with_ground=*/true, /*camera_tilt_deg=*/8.0);
+  SceneFrameOptions o;
+  o.camera_height_m = 1.5;
+  const SceneFrame f = EstimateSceneFrame(scene.dataset, o);
+  EXPECT_EQ(f.up_method, "ground-plane");
+  EXPECT_LT(AngleDeg(f.up_input, scene.true_up_input), 0.5);
+  EXPECT_GT(f.ground_support, 0.2);
+  EXPECT_NEAR(f.scale_m_per_unit, 1.0 / scene.unit_per_m, 0.02 / scene.unit_per_m);
+}
+
+TEST(SceneFrame, WithoutGroundTheCameraAxesAreUsed) {
+  const Scene scene = MakeScene(/*with_ground=*/false, /*camera_tilt_deg=*/2.0);
+  const SceneFrame f = EstimateSceneFrame(scene.dataset, SceneFrameOptions{});
+  EXPECT_EQ(f.up_method, "camera-axes");  // the facade is vertical: not a ground candidate
+  EXPECT_LT(AngleDeg(f.up_input, scene.true_up_input), 2.0);
+}
+
+TEST(SceneFrame, AlignedDatasetHasUpAlongZAndTheSameImages) {
+  const Scene scene = MakeScene(true, 5.0);
+  Dataset aligned = scene.dataset;
+  const SceneFrame f = EstimateSceneFrame(aligned, SceneFrameOptions{});
+  ApplySceneFrame(f, &aligned);
+  ASSERT_TRUE(aligned.up.has_value());
+  EXPECT_LT(AngleDeg(*aligned.up, Eigen::Vector3d::UnitZ()), 1e-9);
+  const Camera& cam = aligned.cameras.at(1);
+  for (std::size_t i = 0; i < 50; ++i) {
+    const Eigen::Vector3d before = scene.dataset.views[3].cam_from_world * scene.dataset.points[i].xyz;
+    const Eigen::Vector3d after = aligned.views[3].cam_from_world * aligned.points[i].xyz;
+    EXPECT_LT((cam.Project(before) - cam.Project(after)).norm(), 1e-6);
+    EXPECT_NEAR(before.z(), after.z(), 1e-9);  // depths are unchanged by a rigid motion
+  }
+  // Ground at z = 0, so the road points lie on it (in input units).
+  for (std::size_t i = 1500; i < 2300; i += 37) EXPECT_NEAR(aligned.points[i].xyz.z(), 0.0, 0.02 * scene.unit_per_m);
+}
+
+TEST(SceneFrame, RoiIsRobustToOutliersAndHasMargins) {
+  const Scene scene = MakeScene(true, 3.0);
+  Dataset aligned = scene.dataset;
+  SceneFrameOptions o;
+  o.roi_margin = 0.1;
+  ApplySceneFrame(EstimateSceneFrame(aligned, o), &aligned);
+  const Eigen::AlignedBox3d& roi = aligned.roi;
+  ASSERT_FALSE(roi.isEmpty());
+  // The scene spans 12 m x 8 m x 6 m (true frame); 500 m outliers must not
+  // inflate it. Sizes in metres: percentiles trim ~2% per side, margins add 10%.
+  const Eigen::Vector3d size_m = roi.sizes() / scene.unit_per_m;
+  EXPECT_GT(size_m.maxCoeff(), 11.0);
+  EXPECT_LT(size_m.maxCoeff(), 16.0);
+  EXPECT_GT(size_m.z(), 5.0);
+  EXPECT_LT(size_m.z(), 8.0);
+  EXPECT_LE(roi.min().z(), 0.0);  // reaches below the ground
+}
+
+TEST(SceneFrame, GivenUpAndRoiWin) {
+  const Scene scene = MakeScene(true, 3.0);
+  SceneFrameOptions o;
+  o.up = Eigen::Vector3d(0, 0, 2);
+  o.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1));
+  o.align_up = false;
+  const SceneFrame f = EstimateSceneFrame(scene.dataset, o);
+  EXPECT_EQ(f.up_method, "given");
+  EXPECT_LT(AngleDeg(f.up_input, Eigen::Vector3d::UnitZ()), 1e-12);
+  EXPECT_TRUE(f.roi.isApprox(o.roi));
+  EXPECT_TRUE(f.aligned_from_input.translation.isZero());
+}
+
+TEST(SceneFrame, BadOptionsAndEmptyDatasetsAreRejected) {
+  SceneFrameOptions o;
+  o.roi_percentile = 60;
+  std::string why;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("roi_percentile = 60"), std::string::npos) << why;
+  EXPECT_THROW(EstimateSceneFrame(MakeScene(true, 1).dataset, o), ValueError);
+  EXPECT_THROW(EstimateSceneFrame(Dataset{}, SceneFrameOptions{}), ValueError);
+}
+
+}  // namespace
+}  // namespace semrec

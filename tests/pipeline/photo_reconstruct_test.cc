@@ -1,0 +1,151 @@
+#include "pipeline/photo_reconstruct.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/errors.h"
+#include "engine/dataset/colmap_model.h"
+#include "engine/image/label_png_io.h"
+#include "pipeline/photo_workspace.h"
+#include "tests/mvs/sfm/fake_colmap.h"
+#include "tests/support/test_support.h"
+
+namespace semrec {
+namespace {
+namespace fs = std::filesystem;
+
+// `n` small decodable grey PNGs.
+void WritePhotos(const fs::path& dir, int n) {
+  for (int i = 0; i < n; ++i) {
+    LabelImage img(32, 24);
+    for (int y = 0; y < 24; ++y)
+      for (int x = 0; x < 32; ++x) img.at(x, y) = static_cast<std::uint16_t>((x * 7 + y * 13 + i * 5) % 256);
+    WriteLabelPng(dir / fmt::format("frame_{:03d}.png", i), img, LabelPngBits::k8);
+  }
+}
+
+PhotoReconstructOptions Options(const fs::path& images, const fs::path& ws, const fs::path& colmap) {
+  PhotoReconstructOptions o;
+  o.images = images;
+  o.workspace = ws;
+  o.colmap.colmap_path = colmap.string();
+  o.colmap.num_threads = 1;
+  o.fusion.dataterm.kind = DataTermKind::kTsdf;  // no scores needed
+  return o;
+}
+
+TEST(PhotoReconstruct, FolderWithoutImagesFailsBeforeWritingAnything) {
+  testing::ScratchDir dir;
+  testing::WriteBytes(dir / "photos" / "notes.txt", "no photos");
+  try {
+    ReconstructPhotos(Options(dir / "photos", dir / "ws", "colmap"));
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("photos"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no image file"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "ws"));
+}
+
+TEST(PhotoReconstruct, UnreadableImagesAreNamed) {
+  testing::ScratchDir dir;
+  WritePhotos(dir / "photos", 3);
+  testing::WriteBytes(dir / "photos" / "frame_001.png", "\x89PNG\r\n\x1a\n truncated");
+  testing::WriteBytes(dir / "photos" / "frame_002.png", "");
+  try {
+    ReconstructPhotos(Options(dir / "photos", dir / "ws", "colmap"));
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("frame_001.png"), std::string::npos) << what;
+    EXPECT_NE(what.find("1 more of the 3 images"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(dir / "ws" / "workspace.json"));
+}
+
+TEST(PhotoReconstruct, TooFewPhotosForSfmAreRejected) {
+  testing::ScratchDir dir;
+  WritePhotos(dir / "photos", 2);
+  EXPECT_THROW(ReconstructPhotos(Options(dir / "photos", dir / "ws", "colmap")), ValueError);
+}
+
+TEST(PhotoReconstruct, ColmapFailureNamesTheStepAndLeavesAResumableWorkspace) {
+  testing::ScratchDir dir;
+  WritePhotos(dir / "photos", 4);
+  const auto fake = testing::WriteFakeColmap(dir.path(), "exhaustive_matcher",
+                                             "ERROR: Check failed: matcher ran out of memory");
+  try {
+    ReconstructPhotos(Options(dir / "photos", dir / "ws", fake.script));
+    FAIL() << "expected Error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'matcher'"), std::string::npos) << what;
+    EXPECT_NE(what.find("matcher ran out of memory"), std::string::npos) << what;
+  }
+  const PhotoWorkspace ws = PhotoWorkspace::Open(dir / "ws");
+  EXPECT_EQ(ws.images(), fs::weakly_canonical(dir / "photos"));
+  EXPECT_TRUE(ws.Stages().empty());  // no stage finished
+  const auto steps = nlohmann::json::parse(ReadFileToString(dir / "ws" / "colmap" / "steps.json"));
+  EXPECT_TRUE(steps.contains("feature_extractor"));
+  EXPECT_FALSE(steps.contains("matcher"));
+}
+
+TEST(PhotoReconstruct, TooFewRegisteredImagesFailClearly) {
+  testing::ScratchDir dir;
+  WritePhotos(dir / "photos", 5);
+  const auto fake = testing::WriteFakeColmap(dir.path());
+  Dataset d;  // the fake mapper registers two of the five
+  d.cameras[1] = Camera::Create(CameraModel::kPinhole, 32, 24, {30, 30, 16, 12});
+  for (int i = 0; i < 2; ++i) {
+    View v;
+    v.image_id = static_cast<std::uint32_t>(i + 1);
+    v.name = fmt::format("frame_{:03d}.png", i);
+    v.camera_id = 1;
+    d.views.push_back(v);
+  }
+  WriteColmapModel(d, fake.model, ColmapModelFormat::kText);
+  try {
+    ReconstructPhotos(Options(dir / "photos", dir / "ws", fake.script));
+    FAIL() << "expected Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("registered only 2 of the 5 images"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(PhotoWorkspace::Open(dir / "ws").Stages().contains("poses"));
+  // Reopening the workspace with other photos is refused, naming both.
+  WritePhotos(dir / "other", 3);
+  try {
+    ReconstructPhotos(Options(dir / "other", dir / "ws", fake.script));
+    FAIL() << "expected ValueError";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("other"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PhotoReconstruct, SemanticFusionWithoutScoresIsAnOptionError) {
+  PhotoReconstructOptions o;
+  o.images = "photos";
+  o.workspace = "ws";
+  std::string why;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("--network"), std::string::npos) << why;
+}
+
+TEST(PhotoReconstruct, DetectsWhatItWasGiven) {
+  testing::ScratchDir dir;
+  WritePhotos(dir / "photos", 2);
+  EXPECT_EQ(DetectReconstructInput(dir / "photos"), ReconstructInput::kPhotoFolder);
+  testing::WriteBytes(dir / "posed" / "cameras.txt", "# a COLMAP model");
+  testing::WriteBytes(dir / "posed" / "a.png", "x");
+  EXPECT_EQ(DetectReconstructInput(dir / "posed"), ReconstructInput::kDataset);
+  PhotoWorkspace::Create(dir / "ws", dir / "photos", "");
+  EXPECT_EQ(DetectReconstructInput(dir / "ws"), ReconstructInput::kPhotoWorkspace);
+  EXPECT_EQ(DetectReconstructInput(dir / "missing"), ReconstructInput::kDataset);
+}
+
+}  // namespace
+}  // namespace semrec
