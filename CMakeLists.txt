@@ -13,6 +13,8 @@ option(SEMREC_BUILD_TESTS "Build the unit tests" ON)
 option(SEMREC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SEMREC_WERROR "Treat warnings in project code as errors" ON)
 set(SEMREC_SANITIZE "" CACHE STRING "Sanitizers for the whole build, e.g. address;undefined")
+# libFuzzer harnesses for every reader (tests/fuzz, scripts/fuzz); clang only.
+option(SEMREC_FUZZ "Build the libFuzzer harnesses (clang; instruments the whole build)" OFF)
 
 # ccache makes rebuilds on 2 cores bearable; it is optional.
 find_program(SEMREC_CCACHE ccache)
@@ -25,6 +27,24 @@ if(SEMREC_SANITIZE)
   string(REPLACE ";" "," _semrec_san "${SEMREC_SANITIZE}")
   add_compile_options(-fsanitize=${_semrec_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_semrec_san})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports false -Wmaybe-uninitialized inside std::regex and
+    # std::function when sanitizers instrument them (any file using <regex>).
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+
+if(SEMREC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SEMREC_FUZZ=ON needs clang (e.g. CXX=clang++-14); scripts/fuzz sets it up")
+  endif()
+  # Coverage for libFuzzer plus ASan/UBSan everywhere; harnesses add -fsanitize=fuzzer.
+  # Alignment reports stay recoverable so that tests/fuzz/ubsan.supp can silence
+  # oneTBB 2021.8's concurrent_hash_map (it casts the marker 0x3 to a node
+  # pointer inside every OpenVDB tree); scripts/fuzz halts on any other report.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fsanitize-recover=alignment -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
@@ -54,6 +74,9 @@ endif()
 
 if(SEMREC_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(SEMREC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # find_package(semrec) for other projects.

@@ -5,6 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/errors.h"
+#include "engine/core/json_depth.h"
+
 namespace semrec::app {
 namespace {
 
@@ -116,6 +119,11 @@ std::string JsonConfig::to_config(const CLI::App* app, bool default_also, bool /
 std::vector<CLI::ConfigItem> JsonConfig::from_config(std::istream& input) const {
   std::string text((std::istreambuf_iterator<char>(input)), std::istreambuf_iterator<char>());
   json root;
+  try {
+    CheckJsonDepth(text, "config");
+  } catch (const Error& e) {  // CLI11 reports its own error types
+    throw CLI::ConversionError(e.what());
+  }
   try {
     root = json::parse(text);
   } catch (const json::parse_error& e) {

@@ -33,16 +33,32 @@ function(semrec_add_library name)
   endforeach()
 endfunction()
 
-# semrec_add_test(NAME SOURCES a_test.cc DEPS semrec::engine)
+# semrec_add_test(NAME SOURCES a_test.cc DEPS semrec::engine
+#                  [SANITIZER_HEAVY "Suite.Test:Other.*"])
 # One gtest binary; each TEST becomes its own ctest entry. Tests find the
 # shared real data through SEMREC_SHARED_DATA (skip when it is absent).
+# SANITIZER_HEAVY (a gtest filter) labels those tests `sanitizer-heavy`:
+# scripts/test-sanitizers skips them (and lists them), scripts/test runs them.
 function(semrec_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "SANITIZER_HEAVY" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} semrec_test_support GTest::gtest GTest::gmock GTest::gtest_main)
   semrec_project_warnings(${name})
-  gtest_discover_tests(${name}
-    WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
-    PROPERTIES ENVIRONMENT "SEMREC_SHARED_DATA=${SEMREC_SHARED_DATA}"
-    DISCOVERY_TIMEOUT 60)
+  if(ARG_SANITIZER_HEAVY)
+    gtest_discover_tests(${name}
+      WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
+      TEST_FILTER "-${ARG_SANITIZER_HEAVY}"
+      PROPERTIES ENVIRONMENT "SEMREC_SHARED_DATA=${SEMREC_SHARED_DATA}"
+      DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name}
+      WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
+      TEST_FILTER "${ARG_SANITIZER_HEAVY}"
+      PROPERTIES ENVIRONMENT "SEMREC_SHARED_DATA=${SEMREC_SHARED_DATA}" LABELS sanitizer-heavy
+      DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name}
+      WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
+      PROPERTIES ENVIRONMENT "SEMREC_SHARED_DATA=${SEMREC_SHARED_DATA}"
+      DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()

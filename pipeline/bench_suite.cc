@@ -8,6 +8,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/core/json_depth.h"
 
 namespace semrec {
 namespace {
@@ -260,6 +261,10 @@ void ReadReconstructKeys(Fields& f, BenchConfiguration* c) {
   f.Number("sky_weight", &r.dataterm.sky_weight);
   f.Number("free_space_weight", &r.dataterm.free_space_weight);
   f.Number("tsdf_truncation_voxels", &r.dataterm.tsdf_truncation_voxels);
+  f.Number("depth_sigma_per_m2", &r.dataterm.depth_sigma_per_m2);
+  f.Number("band_sigmas", &r.dataterm.band_sigmas);
+  f.Bool("tsdf_space_carving", &r.dataterm.tsdf_space_carving);
+  f.Bool("ground_below_grid", &r.ground_below_grid);
   if (const json* v = f.Find("prior")) {
     if (v->is_string()) {
       const std::string p = v->get<std::string>();
@@ -346,6 +351,7 @@ BenchSuite ParseBenchSuite(const json& j, const fs::path& source) {
 
 BenchSuite LoadBenchSuite(const fs::path& path) {
   const std::string text = ReadFileToString(path);
+  CheckJsonDepth(text, path);
   json j;
   try {
     j = json::parse(text);

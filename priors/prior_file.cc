@@ -7,6 +7,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/core/json_depth.h"
 #include "priors/prior_set.h"
 
 namespace semrec {
@@ -197,6 +198,7 @@ PriorSet PriorSetFromJson(const json& j, const fs::path& src) {
 
 PriorSet ReadPriorFile(const fs::path& path) {
   const std::string text = ReadFileToString(path);
+  CheckJsonDepth(text, path);
   json j;
   try {
     j = json::parse(text);

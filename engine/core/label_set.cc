@@ -5,6 +5,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/core/json_depth.h"
 
 namespace semrec {
 
@@ -173,6 +174,7 @@ LabelSet LabelSet::FromJson(const nlohmann::json& j, const std::string& source) 
 
 LabelSet LabelSet::Load(const std::filesystem::path& path) {
   const std::string text = ReadFileToString(path);
+  CheckJsonDepth(text, path);
   nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) throw FormatError(path, "not valid JSON");
   return FromJson(j, path.string());

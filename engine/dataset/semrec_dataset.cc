@@ -7,6 +7,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/core/json_depth.h"
 #include "engine/dataset/colmap_model.h"
 
 namespace fs = std::filesystem;
@@ -74,7 +75,9 @@ bool IsSemrecDataset(const fs::path& dir) { return fs::is_regular_file(dir / kSe
 
 Dataset ReadSemrecDataset(const fs::path& dir) {
   const fs::path file = dir / kSemrecDatasetFile;
-  const json j = json::parse(ReadFileToString(file), nullptr, /*allow_exceptions=*/false);
+  const std::string text = ReadFileToString(file);
+  CheckJsonDepth(text, file);
+  const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) throw FormatError(file, "not valid JSON");
   if (!j.is_object()) throw FormatError(file, "expected a JSON object");
   if (!j.contains("semrec_dataset_version") || !j["semrec_dataset_version"].is_number_integer())

@@ -8,6 +8,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/core/json_depth.h"
 #include "engine/synth/polygon_triangulation.h"
 
 namespace semrec {
@@ -88,7 +89,9 @@ CityJsonModel ReadCityJson(const std::filesystem::path& path) {
   const std::string src = path.string();
   json j;
   try {
-    j = json::parse(ReadFileToString(path));
+    const std::string text = ReadFileToString(path);
+    CheckJsonDepth(text, path);
+    j = json::parse(text);
   } catch (const json::exception& e) {
     throw FormatError(path, fmt::format("not valid JSON: {}", e.what()));
   }

@@ -14,9 +14,28 @@ Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
                     const MeshSceneOptions& options) {
   if (!std::filesystem::exists(path)) throw IoError(path, "mesh file does not exist");
   Assimp::Importer importer;
-  const aiScene* ai = importer.ReadFile(
-      path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  // Read and validate first, post-process second: loaders (OFF) can leave a
+  // face index past the vertices or a wrong mPrimitiveTypes, and Assimp's
+  // Triangulate then hits an ai_assert that aborts the process (found by
+  // fuzzing). Primitive types are recomputed from the faces before it runs.
+  const aiScene* ai = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+  if (ai && ai->mRootNode) {
+    for (unsigned m = 0; m < ai->mNumMeshes; ++m) {
+      aiMesh* mesh = ai->mMeshes[m];
+      unsigned types = 0;
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const unsigned n = mesh->mFaces[f].mNumIndices;
+        if (n == 0) throw FormatError(path, fmt::format("face {} has no vertices", f));
+        types |= n == 1 ? aiPrimitiveType_POINT
+                 : n == 2 ? aiPrimitiveType_LINE
+                 : n == 3 ? aiPrimitiveType_TRIANGLE
+                          : aiPrimitiveType_POLYGON;
+      }
+      mesh->mPrimitiveTypes = types;
+    }
+    ai = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  }
   if (!ai || !ai->mRootNode)
     throw IoError(path, fmt::format("Assimp cannot read it: {}", importer.GetErrorString()));
   std::vector<Eigen::Vector3d> verts;
@@ -32,6 +51,10 @@ Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;
+      for (unsigned k = 0; k < 3; ++k)
+        if (face.mIndices[k] >= mesh->mNumVertices)
+          throw FormatError(path, fmt::format("face {} uses vertex {} of {}", f, face.mIndices[k],
+                                              mesh->mNumVertices));
       tris.emplace_back(base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
                         base + static_cast<int>(face.mIndices[2]));
     }

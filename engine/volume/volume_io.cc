@@ -15,6 +15,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/core/json_depth.h"
 #include "engine/volume/labeled_volume_vdb.h"
 #include "engine/volume/vdb_file_check.h"
 
@@ -44,6 +45,7 @@ int RequireInt(const openvdb::MetaMap& meta, const char* key, const std::filesys
 
 nlohmann::json ParseJson(const std::string& text, const char* key,
                          const std::filesystem::path& path) {
+  CheckJsonDepth(text, path);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
@@ -227,6 +229,13 @@ void SaveVolume(const std::filesystem::path& path, const LabeledVolume& volume) 
   WriteFileAtomically(path, [&](const std::filesystem::path& tmp) {
     try {
       WriteVolumeFile(tmp, volume);
+      // OpenVDB ignores write errors (a full disk leaves a cut file that it
+      // even loads), so the written structure is checked before publishing.
+      try {
+        CheckVdbFileStructure(tmp);
+      } catch (const FormatError& e) {
+        throw IoError(path, fmt::format("write incomplete (disk full?): {}", e.what()));
+      }
       StampContentUuid(tmp);
     } catch (const openvdb::Exception& e) {
       throw IoError(path, fmt::format("cannot write volume: {}", e.what()));
