@@ -170,6 +170,15 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--smoothness", p.smoothness, "Isotropic smoothness weight")->capture_default_str();
   sub->add_option("--band", p.dataterm.band_voxels, "Band half-width δ in voxels")
       ->capture_default_str();
+  sub->add_option("--depth-sigma", p.dataterm.depth_sigma_per_m2,
+                  "Depth noise sigma(d) = s * d^2, s in 1/m; the band follows it")
+      ->capture_default_str();
+  sub->add_option("--band-sigmas", p.dataterm.band_sigmas, "Band half-width in units of sigma(d)")
+      ->capture_default_str();
+  sub->add_flag("!--no-tsdf-carving", p.dataterm.tsdf_space_carving,
+                "TSDF: do not integrate the line of sight in front of the band as free");
+  sub->add_flag("!--no-ground-below", p.ground_below_grid,
+                "Semantic: do not treat the region below the grid as ground");
   sub->add_option("--class-weight", p.dataterm.class_weight, "Weight of the class costs")
       ->capture_default_str();
   sub->add_option("--sky-weight", p.dataterm.sky_weight, "Weight γ of the sky term")
