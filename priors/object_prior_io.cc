@@ -232,6 +232,13 @@ void SaveObjectPrior(const std::filesystem::path& path, const ObjectPrior& prior
   WriteFileAtomically(path, [&](const std::filesystem::path& tmp) {
     try {
       Write(tmp, prior);
+      // OpenVDB ignores write errors (a full disk leaves a cut file), so the
+      // written structure is checked before the rename publishes it.
+      try {
+        CheckVdbFileStructure(tmp);
+      } catch (const FormatError& e) {
+        throw IoError(path, fmt::format("write incomplete (disk full?): {}", e.what()));
+      }
     } catch (const openvdb::Exception& e) {
       throw IoError(path, fmt::format("cannot write object prior: {}", e.what()));
     }
