@@ -3,7 +3,8 @@
 // the thread count). JSON reports are compared after removing what measures
 // the run rather than the result: timings (keys ending in "_s"), start/end
 // clock times ("_utc"), process memory, the output folder's own path, and the
-// "0.06 s (5e6 vox-it/s)" tail of solver reports.
+// "0.06 s (5e6 vox-it/s)" tail of solver reports. (Object priors, .vdb with
+// OpenVDB's random file UUID, are not covered yet.)
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -195,6 +196,25 @@ TEST(Determinism, BenchTablesAreIdenticalForOneAndTwoThreads) {
                     {"name": "semantic", "dataterm": "semantic", "prior": "urban"}]})");
   RunBoth(dir.path(), "bench " + suite.string() + " --out {out} --no-plots");
   ASSERT_TRUE(fs::exists(dir / "t1" / "results.csv"));
+  ExpectSameOutputs(dir / "t1", dir / "t2");
+}
+
+TEST(Determinism, StereoDepthMapsAreIdenticalForOneAndTwoThreads) {
+  testing::ScratchDir dir;
+  // Orbit views at 160x120: the tiny town's 64x48 frames give no depth at all.
+  const fs::path town = dir / "orbit";
+  RunSemrecOk("synth --out " + town.string() +
+              " --blocks-x 1 --blocks-y 1 --street-views 0 --orbit-views 8 --aerial-views 0"
+              " --width 160 --height 120 --voxel-size 0.5");
+  RunBoth(dir.path(), "stereo " + town.string() + " --out {out} --planes 32 --neighbors 2 --best-k 1");
+  // Not vacuous: some pixels get a depth (completeness 8.7% here).
+  const std::string report = RunSemrecOk("stereo " + town.string() + " --out " +
+                                         (dir / "t1").string() + " --gt " +
+                                         (town / "gt" / "depth").string());
+  EXPECT_NE(report.find("completeness"), std::string::npos) << report;
+  EXPECT_EQ(report.find("completeness 0.0%"), std::string::npos) << report;
+  ASSERT_TRUE(fs::is_directory(dir / "t1" / "depth"));
+  ASSERT_TRUE(fs::is_directory(dir / "t1" / "confidence"));
   ExpectSameOutputs(dir / "t1", dir / "t2");
 }
 
