@@ -6,6 +6,7 @@
 
 #include "apps/command.h"
 #include "engine/eval/eval.h"
+#include "mvs/sfm/scene_frame.h"
 
 namespace semrec::app {
 
@@ -27,7 +28,12 @@ void AddEvalCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--views-every", o->reproj.view_stride, "Evaluate every N-th view")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  commands.Add(sub, [o] {
+  auto views_frame = std::make_shared<std::string>();
+  sub->add_option("--views-frame", *views_frame,
+                  "scene_frame.json whose aligned_from_input maps the views' world into the result's "
+                  "(a photo workspace's dataset/scene_frame.json, to render into the original cameras)");
+  commands.Add(sub, [o, views_frame] {
+    if (!views_frame->empty()) o->reproj.result_from_views = ReadAlignedFromInput(*views_frame);
     const EvalReport r = RunEval(*o);
     fmt::print("{}", FormatEvalTable(r));
   });

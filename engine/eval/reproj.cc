@@ -161,7 +161,12 @@ nlohmann::json ReprojReport::ToJson() const {
 ReprojReport EvaluateReprojection(const LabeledVolume& result, const ReprojOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw ValueError("reprojection options: " + why);
-  const Dataset dataset = LoadDataset(options.views);
+  Dataset dataset = LoadDataset(options.views);
+  if (options.result_from_views) {
+    // cam_from_result = cam_from_views * views_from_result.
+    const Rigid3d views_from_result = options.result_from_views->Inverse();
+    for (View& v : dataset.views) v.cam_from_world = v.cam_from_world * views_from_result;
+  }
   if (dataset.views.empty())
     throw ValueError(fmt::format("dataset '{}' has no views to render into", options.views.string()));
   const LabelSet map = options.label_map.empty() ? dataset.labels : LabelSet::Load(options.label_map);

@@ -45,6 +45,9 @@ struct ReprojOptions {
   std::filesystem::path label_map;
   // Evaluate every n-th view (>= 1).
   int view_stride = 1;
+  // Maps the views' world into the result's (e.g. a photo workspace's z-up
+  // frame, mvs ReadAlignedFromInput); unset = the same frame.
+  std::optional<Rigid3d> result_from_views;
   bool Check(std::string* why) const;
 };
 

@@ -7,8 +7,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/core/json_depth.h"
 #include "engine/core/log.h"
 
 namespace semrec {
@@ -235,6 +238,35 @@ void ApplySceneFrame(const SceneFrame& frame, Dataset* dataset) {
   dataset->up = frame.aligned_from_input.rotation * frame.up_input;
   dataset->roi = frame.roi;
   dataset->scale_m_per_unit = frame.scale_m_per_unit;
+}
+
+Rigid3d ReadAlignedFromInput(const std::filesystem::path& path) {
+  const std::string text = ReadFileToString(path);
+  CheckJsonDepth(text, path);
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw FormatError(path, "not valid JSON");
+  auto numbers = [&](const char* key, size_t n) {
+    const nlohmann::json* v = nullptr;
+    if (j.is_object() && j.contains("aligned_from_input") && j["aligned_from_input"].is_object() &&
+        j["aligned_from_input"].contains(key))
+      v = &j["aligned_from_input"][key];
+    if (!v || !v->is_array() || v->size() != n)
+      throw FormatError(path, fmt::format("aligned_from_input.{} must be an array of {} numbers", key, n));
+    std::vector<double> out;
+    for (const auto& x : *v) {
+      if (!x.is_number() || !std::isfinite(x.get<double>()))
+        throw FormatError(path, fmt::format("aligned_from_input.{} holds {}, not a finite number", key, x.dump()));
+      out.push_back(x.get<double>());
+    }
+    return out;
+  };
+  const std::vector<double> q = numbers("qvec", 4), t = numbers("tvec", 3);
+  Eigen::Quaterniond rotation(q[0], q[1], q[2], q[3]);
+  const double norm = rotation.norm();
+  if (std::abs(norm - 1.0) > 1e-6)
+    throw FormatError(path, fmt::format("aligned_from_input.qvec has norm {}, not 1", norm));
+  rotation.normalize();
+  return Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]));
 }
 
 }  // namespace semrec

@@ -18,6 +18,8 @@
 //   ApplySceneFrame(frame, &dataset);   // poses and points rotated: up = +z, roi set
 #pragma once
 
+#include <filesystem>
+
 #include <optional>
 #include <string>
 
@@ -82,5 +84,11 @@ SceneFrame EstimateSceneFrame(const Dataset& dataset, const SceneFrameOptions& o
 // Moves poses and points into the aligned frame and sets up (+z when
 // aligned), roi and scale_m_per_unit.
 void ApplySceneFrame(const SceneFrame& frame, Dataset* dataset);
+
+// The `aligned_from_input` transform of a scene_frame.json written with
+// SceneFrame::ToJson (a photo workspace's dataset/scene_frame.json): maps the
+// input poses' world into the workspace's z-up frame. Throws IoError /
+// FormatError naming the file and the key.
+Rigid3d ReadAlignedFromInput(const std::filesystem::path& path);
 
 }  // namespace semrec

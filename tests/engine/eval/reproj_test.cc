@@ -9,6 +9,7 @@
 
 #include "engine/core/errors.h"
 #include "engine/dataset/load_dataset.h"
+#include "engine/dataset/semrec_dataset.h"
 #include "engine/eval/reproj.h"
 #include "engine/image/label_png_io.h"
 #include "engine/synth/synth.h"
@@ -249,6 +250,43 @@ TEST(ReprojEval, CamVidAllFreeVolumeGivesSkyShare) {
   ASSERT_TRUE(r.iou[0].has_value());
   EXPECT_DOUBLE_EQ(*r.iou[0], static_cast<double>(sky) / static_cast<double>(evaluated));
   EXPECT_DOUBLE_EQ(r.miou, *r.iou[0] / 5.0);
+}
+
+// Views given in another world frame (a photo workspace turns its input z-up):
+// with the transform that maps them into the result's frame the rendering is
+// that of the original views; without it the result is mostly missed.
+TEST(ReprojEval, ViewsInAnotherFrameAreMappedIntoTheResult) {
+  testing::ScratchDir dir;
+  SynthOptions o = SmallTown(dir / "d");
+  o.town.clutter_per_side = 0;
+  RunSynth(o);
+  const LabeledVolume gt = LoadVolume(o.out_dir / "gt_labels.vdb");
+  ReprojOptions same;
+  same.views = o.out_dir;
+  const ReprojReport expected = EvaluateReprojection(gt, same);
+
+  // aligned (the volume's frame) from input: a rotation about a skew axis and a shift.
+  const Rigid3d aligned_from_input(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+      Eigen::Vector3d(4.0, -3.0, 1.5));
+  Dataset moved = LoadDataset(o.out_dir);
+  for (View& v : moved.views) v.cam_from_world = v.cam_from_world * aligned_from_input;
+  for (SparsePoint& p : moved.points) p.xyz = aligned_from_input.Inverse() * p.xyz;
+  WriteSemrecDataset(moved, dir / "moved");
+
+  ReprojOptions mapped;
+  mapped.views = dir / "moved";
+  mapped.labels_dir = o.out_dir / "labels";
+  mapped.label_map = dir / "labels.json";
+  moved.labels.Save(mapped.label_map);
+  mapped.result_from_views = aligned_from_input;
+  const ReprojReport r = EvaluateReprojection(gt, mapped);
+  ASSERT_EQ(r.num_pixels, expected.num_pixels);
+  EXPECT_NEAR(r.miou, expected.miou, 2e-3);
+  EXPECT_NEAR(r.pixel_accuracy, expected.pixel_accuracy, 2e-3);
+
+  mapped.result_from_views.reset();
+  EXPECT_LT(EvaluateReprojection(gt, mapped).pixel_accuracy, expected.pixel_accuracy - 0.1);
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "tests/support/test_support.h"
 
 namespace semrec {
 namespace {
@@ -148,6 +150,38 @@ TEST(SceneFrame, BadOptionsAndEmptyDatasetsAreRejected) {
   EXPECT_NE(why.find("roi_percentile = 60"), std::string::npos) << why;
   EXPECT_THROW(EstimateSceneFrame(MakeScene(true, 1).dataset, o), ValueError);
   EXPECT_THROW(EstimateSceneFrame(Dataset{}, SceneFrameOptions{}), ValueError);
+}
+
+// scene_frame.json is written by SceneFrame::ToJson and read back for the
+// transform that maps input poses into the workspace (semrec eval --views-frame).
+TEST(SceneFrame, AlignedFromInputRoundTripsThroughJson) {
+  const SceneFrame f = EstimateSceneFrame(MakeScene(true, 1).dataset, SceneFrameOptions{});
+  testing::ScratchDir dir;
+  WriteTextFileAtomically(dir / "scene_frame.json", f.ToJson().dump(2));
+  const Rigid3d back = ReadAlignedFromInput(dir / "scene_frame.json");
+  const Eigen::Vector3d x(1.5, -2.0, 0.25);
+  EXPECT_LT((back * x - f.aligned_from_input * x).norm(), 1e-9);
+}
+
+TEST(SceneFrame, BadSceneFrameFilesNameTheFileAndTheKey) {
+  testing::ScratchDir dir;
+  auto expect_error = [&](const std::string& text, const std::string& expected) {
+    WriteTextFileAtomically(dir / "f.json", text);
+    try {
+      ReadAlignedFromInput(dir / "f.json");
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const FormatError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("f.json"), std::string::npos) << what;
+      EXPECT_NE(what.find(expected), std::string::npos) << what;
+    }
+  };
+  expect_error("{", "not valid JSON");
+  expect_error("[1,2]", "aligned_from_input.qvec");
+  expect_error(R"({"aligned_from_input":{"qvec":[1,0,0],"tvec":[0,0,0]}})", "array of 4");
+  expect_error(R"({"aligned_from_input":{"qvec":[1,0,0,0],"tvec":[0,"a",0]}})", "\"a\"");
+  expect_error(R"({"aligned_from_input":{"qvec":[2,0,0,0],"tvec":[0,0,0]}})", "norm 2");
+  EXPECT_THROW(ReadAlignedFromInput(dir / "missing.json"), IoError);
 }
 
 }  // namespace
