@@ -44,6 +44,7 @@ struct EvalReport {
   VolumeMetrics volume;
   std::optional<double> hidden_recall;
   std::int64_t num_hidden_samples = 0;
+  HiddenRecallDetails hidden;  // per GT label pair, and geometric (any labels)
   std::optional<ReprojReport> reproj;  // with options.reproj.views
   nlohmann::json ToJson() const;
 };

@@ -127,22 +127,41 @@ VolumeMetrics ComputeVolumeMetrics(const LabelSet& gt_labels, std::span<const st
   return m;
 }
 
-std::optional<double> HiddenRecall(const std::vector<InterfaceSample>& gt,
-                                   const std::vector<InterfaceSample>& result, double tau_m) {
+HiddenRecallDetails HiddenRecallByPair(const std::vector<InterfaceSample>& gt,
+                                       const std::vector<InterfaceSample>& result, double tau_m) {
   auto key = [](const InterfaceSample& s) { return std::minmax(s.label_lo, s.label_hi); };
   std::map<std::pair<std::int32_t, std::int32_t>, std::vector<Eigen::Vector3d>> by_pair;
-  for (const auto& s : result) by_pair[key(s)].push_back(s.position_m);
+  std::vector<Eigen::Vector3d> all;
+  for (const auto& s : result) by_pair[key(s)].push_back(s.position_m), all.push_back(s.position_m);
   std::map<std::pair<std::int32_t, std::int32_t>, PointIndex> index;
   for (auto& [k, pts] : by_pair) index.emplace(k, PointIndex(std::move(pts)));
-  std::int64_t hidden = 0, found = 0;
+  const PointIndex any(std::move(all));
+  std::map<std::pair<std::int32_t, std::int32_t>, std::pair<std::int64_t, std::int64_t>> counts;
+  std::int64_t hidden = 0, near_any = 0;
   for (const auto& s : gt) {
     if (s.visible) continue;
     ++hidden;
+    auto& [h, f] = counts[key(s)];
+    ++h;
     const auto it = index.find(key(s));
-    if (it != index.end() && it->second.NearestDistance(s.position_m) <= tau_m) ++found;
+    if (it != index.end() && it->second.NearestDistance(s.position_m) <= tau_m) ++f;
+    if (any.NearestDistance(s.position_m) <= tau_m) ++near_any;
   }
+  HiddenRecallDetails out;
+  for (const auto& [k, hf] : counts)
+    out.per_pair.push_back({k.first, k.second, hf.first, static_cast<double>(hf.second) / hf.first});
+  if (hidden > 0) out.geometric = static_cast<double>(near_any) / static_cast<double>(hidden);
+  return out;
+}
+
+std::optional<double> HiddenRecall(const std::vector<InterfaceSample>& gt,
+                                   const std::vector<InterfaceSample>& result, double tau_m) {
+  std::int64_t hidden = 0;
+  double found = 0;
+  for (const HiddenPairRecall& p : HiddenRecallByPair(gt, result, tau_m).per_pair)
+    hidden += p.hidden, found += p.recall * static_cast<double>(p.hidden);
   if (hidden == 0) return std::nullopt;
-  return static_cast<double>(found) / static_cast<double>(hidden);
+  return std::round(found) / static_cast<double>(hidden);
 }
 
 }  // namespace semrec

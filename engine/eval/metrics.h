@@ -72,4 +72,20 @@ std::vector<int> MatchLabelsByName(const LabelSet& gt, const LabelSet& result);
 std::optional<double> HiddenRecall(const std::vector<InterfaceSample>& gt,
                                    const std::vector<InterfaceSample>& result, double tau_m);
 
+// The hidden GT samples in detail: per unordered GT label pair (lo < hi) the
+// count and the share found as above, and the geometric share found by a
+// result sample of any label pair (the only hidden recall a two-label result
+// can have).
+struct HiddenPairRecall {
+  std::int32_t label_lo = 0, label_hi = 0;
+  std::int64_t hidden = 0;
+  double recall = 0;
+};
+struct HiddenRecallDetails {
+  std::vector<HiddenPairRecall> per_pair;  // sorted by pair
+  std::optional<double> geometric;         // nullopt when no GT sample is hidden
+};
+HiddenRecallDetails HiddenRecallByPair(const std::vector<InterfaceSample>& gt,
+                                       const std::vector<InterfaceSample>& result, double tau_m);
+
 }  // namespace semrec

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
@@ -56,6 +57,31 @@ TEST(Eval, SelfEvaluationIsPerfect) {
   ASSERT_TRUE(r.hidden_recall);
   EXPECT_EQ(*r.hidden_recall, 1.0);
   EXPECT_EQ(r.surface.accuracy.p90_m, 0.0);
+}
+
+// Ground under the building, hidden: a result that calls the building
+// vegetation finds none of it semantically (per pair: ground|building 0) but
+// all of it geometrically; one shifted up by 3 voxels (more than tau) finds
+// nothing either way.
+TEST(Eval, HiddenRecallPerPairAndGeometric) {
+  const LabeledVolume gt = Scene(6);
+  std::vector<InterfaceSample> samples = SamplesOf(gt);
+  for (auto& s : samples)
+    if (s.label_lo != 0 && s.label_hi != 0) s.visible = 0;
+  const EvalReport same = Evaluate(gt, samples, gt, {});
+  ASSERT_EQ(same.hidden.per_pair.size(), 1u);
+  EXPECT_EQ(same.hidden.per_pair[0].label_lo, 1);
+  EXPECT_EQ(same.hidden.per_pair[0].label_hi, 2);
+  EXPECT_EQ(same.hidden.per_pair[0].hidden, 7 * 6);
+  EXPECT_EQ(same.hidden.per_pair[0].recall, 1.0);
+  EXPECT_EQ(same.hidden.geometric, 1.0);
+  const EvalReport relabeled = Evaluate(gt, samples, Scene(6, 0, 3), {});
+  EXPECT_EQ(*relabeled.hidden_recall, 0.0);
+  EXPECT_EQ(relabeled.hidden.per_pair[0].recall, 0.0);
+  EXPECT_EQ(relabeled.hidden.geometric, 1.0);
+  const EvalReport shifted = Evaluate(gt, samples, Scene(6, 3), {});
+  EXPECT_EQ(shifted.hidden.geometric, 0.0);
+  EXPECT_EQ(relabeled.ToJson()["hidden_recall_per_pair"]["ground|building"]["recall"].get<double>(), 0.0);
 }
 
 TEST(Eval, ShiftedSlabGivesTheShiftAsAccuracy) {
