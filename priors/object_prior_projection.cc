@@ -1,5 +1,7 @@
 #include "priors/object_prior_projection.h"
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 
 namespace semrec {
@@ -74,6 +76,16 @@ Eigen::Vector3d ProjectOntoHalfSpaces(const std::vector<Eigen::Vector3d>& normal
 Eigen::Vector3d ProjectOntoHalfSpaces(const std::vector<Eigen::Vector3d>& normals, const float* d,
                                       const Eigen::Vector3d& p, HalfSpaceProjectionStats* stats) {
   return Project(normals, d, p, stats);
+}
+
+double HalfSpaceSupport(const std::vector<Eigen::Vector3d>& normals, const float* d,
+                        const Eigen::Vector3d& y) {
+  const double len = y.norm();
+  if (!(len > 0)) return 0.0;
+  double dmax = 1.0;
+  for (size_t i = 0; i < normals.size(); ++i) dmax = std::max(dmax, static_cast<double>(d[i]));
+  const double t = 1e6 * dmax / len;
+  return y.dot(Project(normals, d, t * y, nullptr));
 }
 
 }  // namespace semrec

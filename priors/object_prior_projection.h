@@ -32,4 +32,13 @@ Eigen::Vector3d ProjectOntoHalfSpaces(const std::vector<Eigen::Vector3d>& normal
                                       const Eigen::Vector3d& p,
                                       HalfSpaceProjectionStats* stats = nullptr);
 
+// The support function σ_W(y) = max_{p ∈ W} pᵀy of the same polytope, which
+// must be bounded (its normals positively span R³, as every DirectionSet
+// does): yᵀp* with p* = Proj_W(t·y), t = 1e6·max(d, 1)/‖y‖. p* ∈ W, and for
+// every q ∈ W the projection's optimality (t·y − p*)ᵀ(q − p*) ≤ 0 gives
+// yᵀq − yᵀp* ≤ p*ᵀ(q − p*)/t ≤ 2R²/t (R: radius of W), so the value is exact
+// up to ≈ 2e-6·R·‖y‖ for R ≈ max d: the solver's energy report, not its steps.
+double HalfSpaceSupport(const std::vector<Eigen::Vector3d>& normals, const float* d,
+                        const Eigen::Vector3d& y);
+
 }  // namespace semrec

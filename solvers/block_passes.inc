@@ -292,6 +292,14 @@ void TransitionDualPassT(const KernelContext& c, float theta, SolverState* s, in
     float* __restrict q0 = p + (m * 3 + 0) * V;
     float* __restrict q1 = p + (m * 3 + 1) * V;
     float* __restrict q2 = p + (m * 3 + 2) * V;
+    if (c.SlotHasPolytopes(m, b)) {  // object prior: per-voxel shapes
+      for (int v = 0; v < V; ++v) {
+        if (!(fl[v] & kActiveBit) || !(fl[v] & 7)) continue;
+        const Eigen::Vector3d q = ProjectSlotVoxel(c, m, b, v, w ? w[v] : 1.0, {q0[v], q1[v], q2[v]});
+        q0[v] = static_cast<float>(q.x()), q1[v] = static_cast<float>(q.y()), q2[v] = static_cast<float>(q.z());
+      }
+      continue;
+    }
     if (slot.ball_radius >= 0) {
       BallProject(q0, q1, q2, w, slot.ball_radius);
       continue;

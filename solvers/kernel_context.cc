@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "engine/core/errors.h"
+#include "priors/object_prior_projection.h"
 
 namespace semrec {
 
@@ -63,6 +64,16 @@ KernelContext BuildKernelContext(const LabelingProblem& problem) {
       }
     }
   c.pair_slot_begin.push_back(static_cast<int>(c.slots.size()));
+  c.slot_polytope.assign(c.slots.size(), -1);
+  if (const VoxelPolytopes& poly = problem.polytopes(); !poly.empty()) {
+    for (size_t k = 0; k < poly.pairs.size(); ++k)  // each such pair has one summand (Check())
+      c.slot_polytope[c.pair_slot_begin[priors.PairIndex(poly.pairs[k].i, poly.pairs[k].j)]] =
+          static_cast<int>(k);
+    c.block_has_polytope.assign(c.num_blocks, 0);
+    for (int b = 0; b < c.num_blocks; ++b)
+      for (int v = 0; v < kBlockVoxels && !c.block_has_polytope[b]; ++v)
+        c.block_has_polytope[b] = poly.Distances(b, v) != nullptr;
+  }
   // Column sums of K (docs/solver.md): x^{ii} meets λ and μ; x^{ij}, i ≠ j,
   // also one p per summand of its pair.
   c.tau_xt.assign(static_cast<size_t>(n) * n, 0.5f);
@@ -75,6 +86,28 @@ KernelContext BuildKernelContext(const LabelingProblem& problem) {
     }
   c.sigma_lm = 1.0f / static_cast<float>(n + 1);
   return c;
+}
+
+Eigen::Vector3d ProjectSlotVoxel(const KernelContext& c, int m, int b, int v, double w,
+                                 const Eigen::Vector3d& q) {
+  if (!(w > 0)) return Eigen::Vector3d::Zero();
+  if (const int k = c.slot_polytope[m]; k >= 0)
+    if (const float* d = c.problem->polytopes().Distances(b, v))
+      return w * ProjectOntoHalfSpaces(c.problem->polytopes().pairs[k].normals, d, q / w);
+  const DualSlot& slot = c.slots[m];
+  if (slot.ball_radius >= 0) {
+    const double r = slot.ball_radius * w, len = q.norm();
+    return len > r ? Eigen::Vector3d(q * (r / len)) : q;
+  }
+  return w * slot.shape.Project(q / w);
+}
+
+double SlotSupport(const KernelContext& c, int m, int b, int v, double w, const Eigen::Vector3d& y) {
+  if (const int k = c.slot_polytope[m]; k >= 0)
+    if (const float* d = c.problem->polytopes().Distances(b, v))
+      return w * HalfSpaceSupport(c.problem->polytopes().pairs[k].normals, d, y);
+  const DualSlot& slot = c.slots[m];
+  return w * (slot.ball_radius >= 0 ? slot.ball_radius * y.norm() : slot.shape.Support(y));
 }
 
 SolverState InitialState(const KernelContext& c, bool half) {

@@ -34,9 +34,25 @@ struct KernelContext {
   std::vector<int> pair_slot_begin;            // per pair index, plus one end entry
   std::vector<float> tau_xt;                   // N*N, step of x^{ij}
   float sigma_lm = 0;                          // λ and μ steps, 1/(N+1)
+  // Object shape priors (LabelingProblem::polytopes()): per slot, the index
+  // of its polytope pair (−1: none; such a pair has one slot), and which
+  // blocks have voxels with polytopes.
+  std::vector<int> slot_polytope;
+  std::vector<std::uint8_t> block_has_polytope;
+  bool HasPolytopes(int block) const { return !block_has_polytope.empty() && block_has_polytope[block]; }
+  bool SlotHasPolytopes(int m, int block) const { return HasPolytopes(block) && slot_polytope[m] >= 0; }
 };
 
 KernelContext BuildKernelContext(const LabelingProblem& problem);
+
+// Slot m's dual at voxel v of block b projected onto w·W (w ≥ 0: the prior
+// weight): the voxel's polytope when it has one and the slot is a polytope pair's, the
+// slot's shape otherwise. The scalar path the block kernels use for slots
+// with polytopes.
+Eigen::Vector3d ProjectSlotVoxel(const KernelContext& ctx, int m, int b, int v, double w,
+                                 const Eigen::Vector3d& q);
+// w·σ_W(y) for the same shape.
+double SlotSupport(const KernelContext& ctx, int m, int b, int v, double w, const Eigen::Vector3d& y);
 // IEEE binary16 <-> float, round to nearest even (the half-precision storage).
 std::uint16_t FloatToHalf(float f);
 float HalfToFloat(std::uint16_t h);

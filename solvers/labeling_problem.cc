@@ -1,5 +1,6 @@
 #include "solvers/labeling_problem.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -44,6 +45,7 @@ int LabelingProblem::AddBlock(const Eigen::Vector3i& block_coord) {
     costs_.resize(costs_.size() + static_cast<size_t>(num_labels_) * kBlockVoxels, 0.0f);
     active_.resize(active_.size() + kBlockVoxels, 1);
     if (!prior_weight_.empty()) prior_weight_.resize(prior_weight_.size() + kBlockVoxels, 1.0f);
+    if (!polytopes_.empty()) polytopes_.slot.resize(polytopes_.slot.size() + kBlockVoxels, -1);
   }
   return b;
 }
@@ -100,6 +102,41 @@ void LabelingProblem::SetPriorWeight(const Eigen::Vector3i& voxel, float weight)
   prior_weight_[static_cast<size_t>(b) * kBlockVoxels + v] = weight;
 }
 
+int VoxelPolytopes::Find(int i, int j) const {
+  for (size_t k = 0; k < pairs.size(); ++k)
+    if (pairs[k].i == i && pairs[k].j == j) return static_cast<int>(k);
+  return -1;
+}
+
+void LabelingProblem::SetPolytopeTransition(int a, int b, std::vector<Eigen::Vector3d> normals) {
+  if (a < 0 || b < 0 || a >= num_labels_ || b >= num_labels_ || a == b)
+    throw ValueError(fmt::format("polytope transition {} -> {}: labels must differ and lie in [0, {})",
+                                 a, b, num_labels_));
+  if (polytopes_.Find(std::min(a, b), std::max(a, b)) >= 0)
+    throw ValueError(fmt::format("polytope transition {} -> {}: the pair has polytopes already", a, b));
+  if (normals.empty()) throw ValueError("polytope transition: no normals");
+  if (!polytopes_.empty() && normals.size() != polytopes_.num_normals())
+    throw ValueError(fmt::format("polytope transition {} -> {}: {} normals, the others have {}", a, b,
+                                 normals.size(), polytopes_.num_normals()));
+  // Stored for i < j, oriented from i into j: W^{ba} = −W^{ab}, whose normals are −n.
+  if (a > b)
+    for (auto& n : normals) n = -n;
+  if (polytopes_.empty()) polytopes_.slot.assign(active_.size(), -1);
+  polytopes_.pairs.push_back({std::min(a, b), std::max(a, b), std::move(normals)});
+}
+
+void LabelingProblem::SetVoxelPolytope(const Eigen::Vector3i& voxel, const float* distances) {
+  if (polytopes_.empty()) throw ValueError("SetVoxelPolytope before SetPolytopeTransition");
+  auto [b, v] = LocateOrThrow(voxel);
+  std::int32_t& s = polytopes_.slot[static_cast<size_t>(b) * kBlockVoxels + v];
+  const size_t m = polytopes_.num_normals();
+  if (s < 0) {
+    s = static_cast<std::int32_t>(polytopes_.distances.size() / m);
+    polytopes_.distances.resize(polytopes_.distances.size() + m);
+  }
+  std::copy(distances, distances + m, polytopes_.distances.begin() + static_cast<std::ptrdiff_t>(s * m));
+}
+
 std::int64_t LabelingProblem::num_active_voxels() const {
   std::int64_t n = 0;
   for (auto a : active_) n += a != 0;
@@ -136,6 +173,29 @@ bool LabelingProblem::Check(std::string* why) const {
       return fail(fmt::format("prior weight at voxel {} is {}; must be finite and >= 0",
                               voxel_name(k / kBlockVoxels, static_cast<int>(k % kBlockVoxels)),
                               prior_weight_[k]));
+  for (const PolytopePair& pp : polytopes_.pairs) {
+    const size_t summands = priors_.Get(pp.i, pp.j).summands.size();
+    if (summands != 1)
+      return fail(fmt::format("the prior of the polytope transition ({}, {}) has {} summands; must be 1",
+                              pp.i, pp.j, summands));
+    for (size_t k = 0; k < pp.normals.size(); ++k)
+      if (!pp.normals[k].allFinite() || std::abs(pp.normals[k].norm() - 1.0) > 1e-6)
+        return fail(fmt::format("polytope normal {} of ({}, {}) has length {}; must be a finite unit vector",
+                                k, pp.i, pp.j, pp.normals[k].norm()));
+  }
+  {
+    const size_t m = polytopes_.num_normals();
+    for (size_t k = 0; k < polytopes_.slot.size(); ++k) {
+      const std::int32_t s = polytopes_.slot[k];
+      if (s < 0) continue;
+      for (size_t n = 0; n < m; ++n) {
+        const float d = polytopes_.distances[static_cast<size_t>(s) * m + n];
+        if (!std::isfinite(d) || d < 0)
+          return fail(fmt::format("polytope distance {} at voxel {} is {}; must be finite and >= 0", n,
+                                  voxel_name(k / kBlockVoxels, static_cast<int>(k % kBlockVoxels)), d));
+      }
+    }
+  }
   return true;
 }
 

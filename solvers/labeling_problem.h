@@ -56,6 +56,32 @@ class BlockGrid {
   std::unordered_map<Eigen::Vector3i, int, Hash> index_;
 };
 
+// Per-voxel polytope Wulff shapes of some transitions a → b_k (object shape
+// priors, priors/object_prior_lookup.h, for object → free and, optionally,
+// object → ground): in the voxels that have one, the pair's shape is
+// W_s = {p : n_kᵀp ≤ d_{s,k}}, one distance vector per voxel shared by the
+// transitions, one normal set per pair i < j, oriented from region i into
+// region j. The prior weight scales it like every other shape (w_s·W_s).
+struct PolytopePair {
+  int i = 0, j = 0;                      // the pair, i < j
+  std::vector<Eigen::Vector3d> normals;  // unit; W_s must be bounded
+};
+
+struct VoxelPolytopes {
+  std::vector<PolytopePair> pairs;
+  std::vector<std::int32_t> slot;  // per voxel, block-major; −1 = the PriorSet shapes
+  std::vector<float> distances;    // slot * num_normals() + k, finite, >= 0
+  bool empty() const { return pairs.empty(); }
+  size_t num_normals() const { return pairs.empty() ? 0 : pairs.front().normals.size(); }
+  // Index into `pairs` of the pair i < j, or −1.
+  int Find(int i, int j) const;
+  // d of voxel v of block b, nullptr when it has none.
+  const float* Distances(size_t b, int v) const {
+    const std::int32_t s = slot.empty() ? -1 : slot[b * kBlockVoxels + v];
+    return s < 0 ? nullptr : distances.data() + static_cast<size_t>(s) * num_normals();
+  }
+};
+
 class LabelingProblem {
  public:
   LabelingProblem(int num_labels, PriorSet priors);
@@ -72,6 +98,15 @@ class LabelingProblem {
   // Per-voxel scale of every Wulff shape (default 1): spatially varying priors.
   void SetPriorWeight(const Eigen::Vector3i& voxel, float weight);
   bool IsActive(const Eigen::Vector3i& voxel) const;
+  // Object shape priors: the transition a → b (a != b; normals point out of
+  // region a into region b) gets per-voxel polytopes in the voxels given to
+  // SetVoxelPolytope and keeps its PriorSet shape elsewhere. Its PriorSet
+  // prior must have one summand (Check()). Once per pair; every call gives
+  // the same number of normals (the distances are shared).
+  void SetPolytopeTransition(int a, int b, std::vector<Eigen::Vector3d> normals);
+  // normals().size() distances for this voxel (replaces earlier ones).
+  void SetVoxelPolytope(const Eigen::Vector3i& voxel, const float* distances);
+  const VoxelPolytopes& polytopes() const { return polytopes_; }
 
   int num_labels() const { return num_labels_; }
   const PriorSet& priors() const { return priors_; }
@@ -96,6 +131,7 @@ class LabelingProblem {
   std::vector<float> costs_;
   std::vector<std::uint8_t> active_;
   std::vector<float> prior_weight_;
+  VoxelPolytopes polytopes_;
 };
 
 }  // namespace semrec

@@ -237,7 +237,11 @@ double LabelingEnergy(const LabelingProblem& problem, const std::vector<std::uin
         int i = 0;
         while (problem.priors().PairIndex(i, n - 1) < pair) ++i;
         const int j = pair - problem.priors().PairIndex(i, i + 1) + i + 1;
-        e += w * problem.priors().Get(i, j).Support(y);
+        const int m0 = ctx.pair_slot_begin[pair];
+        if (ctx.slot_polytope[m0] >= 0)  // one summand, maybe a per-voxel polytope
+          e += SlotSupport(ctx, m0, b, v, w, y);
+        else
+          e += w * problem.priors().Get(i, j).Support(y);
       }
     }
   return e;

@@ -86,13 +86,7 @@ void TwoLabelDualPass(const KernelContext& c, SolverState* s, int b) {
     for (int m = 0; m < S; ++m) {
       Eigen::Vector3d q;
       for (int k = 0; k < 3; ++k) q[k] = p[(m * 3 + k) * V + v] + 0.5f * grad[k];
-      const DualSlot& slot = c.slots[m];
-      if (slot.ball_radius >= 0) {
-        const double r = slot.ball_radius * w;
-        if (q.norm() > r) q *= r / q.norm();
-      } else {
-        q = w > 0 ? Eigen::Vector3d(slot.shape.Project(q / w) * w) : Eigen::Vector3d::Zero();
-      }
+      q = ProjectSlotVoxel(c, m, b, v, w, q);
       for (int k = 0; k < 3; ++k) p[(m * 3 + k) * V + v] = static_cast<float>(q[k]);
     }
   }
@@ -116,7 +110,11 @@ BlockEnergy TwoLabelEvaluateBlock(const KernelContext& c, const SolverState& s, 
         auto [nb, nv] = Across(c, b, v, k);
         grad[k] = static_cast<double>(s.x[static_cast<size_t>(nb) * V + nv]) - u[v];
       }
-    e.primal += (weights.empty() ? 1.0 : weights[static_cast<size_t>(b) * V + v]) * prior.Support(grad);
+    const double w = weights.empty() ? 1.0 : weights[static_cast<size_t>(b) * V + v];
+    if (c.HasPolytopes(b))
+      for (size_t m = 0; m < c.slots.size(); ++m) e.primal += SlotSupport(c, static_cast<int>(m), b, v, w, grad);
+    else
+      e.primal += w * prior.Support(grad);
   }
   return e;
 }

@@ -326,5 +326,34 @@ TEST(ObjectPriorProjection, ActiveSetEqualsExactEnumeration) {
   }
 }
 
+// σ_W through the far projection against the enumeration's exact support,
+// for directions of every length.
+TEST(ObjectPriorProjection, SupportEqualsExactEnumeration) {
+  ObjectPriorOptions o = SphereOptions();
+  o.directions_level = 1;
+  const ObjectPrior prior = TrainObjectPrior({{"s", testing::UvEllipsoid({1.5, 1.0, 0.8}, 24)}}, o);
+  const ObjectPriorLookup lookup(prior, Eigen::Matrix4d::Identity());
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g;
+  int voxels = 0;
+  for (std::int64_t vi = 0; vi < prior.grid.num_voxels() && voxels < 4; vi += 37) {
+    const Eigen::Vector3i ijk = prior.grid.FromLinearIndex(vi);
+    const float* d = prior.VoxelDistances(ijk);
+    if (!d) continue;
+    ++voxels;
+    const HalfSpacePolytope w = lookup.Polytope(prior.grid.VoxelCenter(ijk));
+    for (int k = 0; k < 50; ++k) {
+      const Vector3d y = Vector3d(g(rng), g(rng), g(rng)) * std::pow(10.0, k % 5 - 2);
+      const double exact = w.Support(y);
+      EXPECT_NEAR(HalfSpaceSupport(lookup.normals(), d, y), exact, 1e-5 * (1.0 + exact)) << y.transpose();
+    }
+    // A normal of S itself: σ(n) ≤ d_n, with equality for the cheapest one.
+    const int cheapest = prior.MinCostDirection(ijk);
+    EXPECT_NEAR(HalfSpaceSupport(lookup.normals(), d, lookup.normals()[cheapest]), d[cheapest], 1e-5);
+  }
+  EXPECT_EQ(voxels, 4);
+  EXPECT_EQ(HalfSpaceSupport(lookup.normals(), prior.distances.data(), Vector3d::Zero()), 0.0);
+}
+
 }  // namespace
 }  // namespace semrec
