@@ -26,6 +26,7 @@ struct ReconstructCommandOptions {
   std::string dataterm = "semantic";
   std::vector<double> roi;         // xmin ymin zmin xmax ymax zmax (world units); empty = dataset's
   double max_memory_gb = 0;        // memory limit in GiB; 0 = 80% of physical memory
+  std::string object_pose;         // x,y,z,yaw_deg[,scale] of --object-prior
   ReconstructOptions pipeline;
   // Photos (pipeline/photo_reconstruct.h): used when `dataset` is a folder of
   // images or a photo workspace.
@@ -88,6 +89,12 @@ void RunReconstruct(ReconstructCommandOptions& opts) {
                                    opts.roi.size()));
     opts.pipeline.grid.roi = Eigen::AlignedBox3d(Eigen::Vector3d(opts.roi[0], opts.roi[1], opts.roi[2]),
                                                  Eigen::Vector3d(opts.roi[3], opts.roi[4], opts.roi[5]));
+  }
+  if (!opts.object_pose.empty()) {
+    if (opts.pipeline.object_prior.empty()) throw ValueError("--object-pose needs --object-prior");
+    opts.pipeline.object_pose = ParseObjectPose(opts.object_pose);
+  } else if (!opts.pipeline.object_prior.empty()) {
+    throw ValueError("--object-prior needs --object-pose x,y,z,yaw_deg[,scale] (where the object stands)");
   }
   if (!(opts.max_memory_gb >= 0))
     throw ValueError(fmt::format("--max-memory-gb = {} must be >= 0", opts.max_memory_gb));
@@ -193,6 +200,16 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_flag("--resume", p.resume, "Continue from the checkpoint in --out");
   sub->add_option("--max-memory-gb", opts->max_memory_gb,
                   "Refuse grids whose estimated memory exceeds this (0 = 80% of RAM)")
+      ->capture_default_str();
+  sub->add_option("--object-prior", p.object_prior, "Object shape prior (.vdb from train-prior --object-meshes)");
+  sub->add_option("--object-label", p.object_label, "Label the object prior is for (default: the prior's)");
+  sub->add_option("--object-pose", opts->object_pose,
+                  "Where the object prior's reference frame stands: x,y,z,yaw_deg[,scale]");
+  sub->add_option("--object-transitions", p.object_transitions,
+                  "Labels whose transitions from the object use its prior (free; free,ground)")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--object-prior-scale", p.object_prior_scale, "Multiplier of the object prior's costs")
       ->capture_default_str();
   sub->add_flag("!--no-meshes", p.write_meshes, "Do not write meshes");
   sub->add_flag("!--no-slices", p.write_slices, "Do not write PNG slices");

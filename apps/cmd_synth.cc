@@ -47,6 +47,11 @@ void AddSynthCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--cityjson", o->cityjson, "CityJSON 1.1/2.0 city model");
   sub->add_option("--mesh", o->mesh, "Mesh file (OBJ, PLY, OFF, AC3D, ...) as one class");
   sub->add_option("--label", s.mesh_label, "Class of --mesh")->capture_default_str();
+  sub->add_option("--mesh-size", s.mesh.scale_to_m, "Largest extent of --mesh in metres (0 = as stored)")
+      ->capture_default_str();
+  sub->add_option("--mesh-margin", s.mesh.margin_m, "Ground around --mesh (m)")->capture_default_str();
+  sub->add_option("--mesh-up-axis", s.mesh.up_axis, "Axis of --mesh that points up (OBJ: often 1)")
+      ->capture_default_str();
   sub->add_option("--out", s.out_dir, "Output dataset folder")->required();
   sub->add_option("--seed", s.seed, "Seed of the scene, cameras and noise")->capture_default_str();
   sub->add_option("--voxel-size", s.voxel_size_m, "GT voxel edge in metres")->capture_default_str();

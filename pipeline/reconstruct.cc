@@ -1,5 +1,6 @@
 #include "pipeline/reconstruct.h"
 
+#include <algorithm>
 #include <optional>
 
 #include <fmt/format.h>
@@ -58,8 +59,16 @@ std::vector<float> GroundBelowCosts(const ReconstructOptions& options, const Lab
   return out;
 }
 
+// An object prior placed for one label of the reconstruction.
+struct ObjectUse {
+  ObjectPlacement placement;
+  int label = 0;
+  std::vector<int> others;  // transitions label → others
+};
+
 LabelingProblem BuildProblem(const UnaryVolume& costs, PriorSet priors,
-                             const std::vector<float>& bottom_costs) {
+                             const std::vector<float>& bottom_costs, const ObjectUse* object,
+                             std::int64_t* object_voxels = nullptr) {
   const int up_axis = costs.layout.spec().up_axis;
   LabelingProblem problem(costs.num_labels, std::move(priors));
   const BlockLayout& layout = costs.layout;
@@ -76,6 +85,13 @@ LabelingProblem BuildProblem(const UnaryVolume& costs, PriorSet priors,
       for (int l = 0; l < costs.num_labels; ++l)
         problem.SetDataCost(ijk, l, costs.BlockCosts(b, l)[v] + (bottom ? bottom_costs[l] : 0.0f));
     }
+  }
+  if (object) {
+    const std::int64_t n = object->placement.AddTo(layout.spec(), object->label, object->others, &problem);
+    if (object_voxels) *object_voxels = n;
+    if (n == 0)
+      SEMREC_LOG_WARN("the object prior volume covers no voxel of the {:.3f} m grid; check --object-pose",
+                      layout.spec().voxel_size_m);
   }
   return problem;
 }
@@ -117,7 +133,7 @@ nlohmann::json WriteMeshes(const LabeledVolume& volume, const fs::path& dir, boo
 // warm-started from the one before; returns the initial primal for `spec`.
 std::vector<float> CoarseWarmStart(const Dataset& dataset, const GridSpec& spec,
                                    const ReconstructOptions& options, const PriorSet& priors,
-                                   const std::vector<float>& bottom_costs,
+                                   const std::vector<float>& bottom_costs, const ObjectUse* object,
                                    nlohmann::json* summary) {
   std::vector<GridSpec> specs{spec};
   for (int l = 0; l < options.coarse_levels; ++l) specs.push_back(CoarserGrid(specs.back()));
@@ -125,7 +141,7 @@ std::vector<float> CoarseWarmStart(const Dataset& dataset, const GridSpec& spec,
   *summary = nlohmann::json::array();
   for (int l = options.coarse_levels; l >= 1; --l) {
     const UnaryVolume costs = AccumulateUnaries(dataset, specs[l], options.dataterm);
-    const LabelingProblem problem = BuildProblem(costs, priors, bottom_costs);
+    const LabelingProblem problem = BuildProblem(costs, priors, bottom_costs, object);
     SolverOptions solver = options.solver;
     solver.max_iterations = options.coarse_iterations;
     solver.checkpoint_interval = 0;
@@ -181,6 +197,27 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
   // Read the prior before the long data term so that a bad one fails at once.
   std::optional<PriorSet> priors;
   if (options.dataterm.kind != DataTermKind::kTsdf) priors = LoadPriors(options, labels, spec.up_axis);
+  std::optional<ObjectUse> object;
+  if (!options.object_prior.empty()) {
+    object = ObjectUse{ObjectPlacement::Load(options.object_prior, options.object_pose,
+                                             options.object_prior_scale), 0, {}};
+    for (const std::string& other : options.object_transitions) {
+      const int l = labels.Find(other);
+      if (l < 0)
+        throw ValueError(fmt::format("object prior transitions: '{}' is not a label of the reconstruction", other));
+      object->others.push_back(l);
+    }
+    const std::string name =
+        options.object_label.empty() ? object->placement.prior().object_label : options.object_label;
+    object->label = labels.Find(name);
+    if (object->label <= 0 ||
+        std::find(object->others.begin(), object->others.end(), object->label) != object->others.end()) {
+      std::string names;
+      for (int l = 1; l < labels.size(); ++l) names += (l > 1 ? ", " : "") + labels[l].name;
+      throw ValueError(fmt::format("{}: object label '{}' is not an occupied label of the reconstruction ({})",
+                                   options.object_prior.string(), name, names));
+    }
+  }
   {
     // Refuse before allocating rather than be killed by the kernel.
     int slots = 0;
@@ -220,13 +257,22 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
     if (options.coarse_levels > 0 && !resuming) {
       ScopedTimer t("coarse", timers);
       nlohmann::json levels;
-      warm = CoarseWarmStart(dataset, spec, options, *priors, bottom_costs, &levels);
+      warm = CoarseWarmStart(dataset, spec, options, *priors, bottom_costs, object ? &*object : nullptr,
+                             &levels);
       summary["coarse_levels"] = levels;
     }
+    std::int64_t object_voxels = 0;
     LabelingProblem problem = [&] {
       ScopedTimer t("problem", timers);
-      return BuildProblem(costs, std::move(*priors), bottom_costs);
+      return BuildProblem(costs, std::move(*priors), bottom_costs, object ? &*object : nullptr,
+                          &object_voxels);
     }();
+    if (object)
+      summary["object_prior"] = {{"file", options.object_prior.string()},
+                                 {"label", labels[object->label].name},
+                                 {"pose", options.object_pose.ToString()},
+                                 {"transitions", options.object_transitions},
+                                 {"voxels", object_voxels}};
     SolverOptions solver = options.solver;
     solver.initial_primal = std::move(warm);
     solver.checkpoint_interval = options.checkpoint_interval;

@@ -18,6 +18,7 @@
 #include <atomic>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +26,7 @@
 #include "engine/dataset/dataset.h"
 #include "engine/volume/labeled_volume.h"
 #include "pipeline/grid_choice.h"
+#include "pipeline/object_placement.h"
 #include "solvers/solver_options.h"
 
 namespace semrec {
@@ -47,6 +49,19 @@ struct ReconstructOptions {
   // no camera sees along the grid's edges costs more as ground (its top face)
   // than as free space, and unseen ROI corners came out empty.
   bool ground_below_grid = true;
+  // Object shape prior (.vdb of `semrec train-prior --object-meshes`; empty =
+  // none) for the transition object_label → free, placed by object_pose
+  // (pipeline/object_placement.h). Not for the TSDF term.
+  std::filesystem::path object_prior;
+  // Label of the reconstruction it is for (empty: the prior's own label).
+  std::string object_label;
+  // The labels whose transitions from the object use it: "free" (the prior
+  // was trained on object → free) and optionally "ground", which lets the
+  // object's learned bottom separate it from its support (unseen under it).
+  std::vector<std::string> object_transitions = {"free"};
+  ObjectPose object_pose;
+  // Multiplier of the prior's distances, i.e. its weight against the data (> 0).
+  double object_prior_scale = 1.0;
   // Solver options; checkpoint_path / resume_from are set by Reconstruct.
   SolverOptions solver;
   // Coarse-to-fine warm start (pipeline/coarse_to_fine.h): solve first on

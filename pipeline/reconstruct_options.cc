@@ -24,6 +24,27 @@ bool ReconstructOptions::Check(std::string* why) const {
       *why = fmt::format("ReconstructOptions.coarse_iterations = {} must be >= 1", coarse_iterations);
     return false;
   }
+  if (!object_prior.empty()) {
+    if (dataterm.kind == DataTermKind::kTsdf) {
+      if (why) *why = "ReconstructOptions.object_prior needs a solver data term (tvflux or semantic), not tsdf";
+      return false;
+    }
+    if (object_transitions.empty()) {
+      if (why) *why = "ReconstructOptions.object_transitions is empty; give at least \"free\"";
+      return false;
+    }
+    if (!(std::isfinite(object_prior_scale) && object_prior_scale > 0)) {
+      if (why)
+        *why = fmt::format("ReconstructOptions.object_prior_scale = {} must be > 0", object_prior_scale);
+      return false;
+    }
+    if (!(object_pose.center_m.allFinite() && std::isfinite(object_pose.yaw_deg) && object_pose.scale > 0 &&
+          std::isfinite(object_pose.scale))) {
+      if (why) *why = fmt::format("ReconstructOptions.object_pose = {} must be finite with scale > 0",
+                                  object_pose.ToString());
+      return false;
+    }
+  }
   if (checkpoint_interval < 0) {
     if (why)
       *why = fmt::format("ReconstructOptions.checkpoint_interval = {} must be >= 0",
@@ -58,7 +79,14 @@ nlohmann::json ReconstructOptions::ToJson() const {
           {"coarse_iterations", coarse_iterations},
           {"checkpoint_interval", checkpoint_interval},
           {"resume", resume},
-          {"max_memory_bytes", max_memory_bytes}};
+          {"max_memory_bytes", max_memory_bytes},
+          {"object_prior",
+           object_prior.empty() ? nlohmann::json(nullptr)
+                                : nlohmann::json{{"file", object_prior.string()},
+                                                 {"label", object_label},
+                                                 {"transitions", object_transitions},
+                                                 {"pose", object_pose.ToString()},
+                                                 {"scale", object_prior_scale}}}};
 }
 
 }  // namespace semrec

@@ -1,5 +1,7 @@
 #include "engine/synth/mesh_import.h"
 
+#include <cmath>
+
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -10,8 +12,23 @@
 
 namespace semrec {
 
+bool MeshSceneOptions::Check(std::string* why) const {
+  auto fail = [&](std::string m) {
+    if (why) *why = std::move(m);
+    return false;
+  };
+  if (!(scale_to_m >= 0 && std::isfinite(scale_to_m)))
+    return fail(fmt::format("mesh.scale_to_m = {} must be >= 0 (0 = keep)", scale_to_m));
+  if (!(margin_m >= 0 && std::isfinite(margin_m)))
+    return fail(fmt::format("mesh.margin_m = {} must be >= 0", margin_m));
+  if (up_axis < 0 || up_axis > 2) return fail(fmt::format("mesh.up_axis = {} must be 0, 1 or 2", up_axis));
+  return true;
+}
+
 Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
                     const MeshSceneOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) throw ValueError(why);
   if (!std::filesystem::exists(path)) throw IoError(path, "mesh file does not exist");
   Assimp::Importer importer;
   // Read and validate first, post-process second: loaders (OFF) can leave a
@@ -45,7 +62,9 @@ Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
     const int base = static_cast<int>(verts.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
-      verts.emplace_back(p.x, p.y, p.z);
+      const double c[3] = {p.x, p.y, p.z};
+      const int a = options.up_axis;
+      verts.emplace_back(c[(a + 1) % 3], c[(a + 2) % 3], c[a]);
       if (!verts.back().allFinite()) throw FormatError(path, fmt::format("vertex {} is not finite", v));
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {

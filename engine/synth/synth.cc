@@ -38,6 +38,7 @@ bool SynthOptions::Check(std::string* why) const {
   std::string sub;
   if (!town.Check(&sub)) return fail("town: " + sub);
   if (!cityjson.Check(&sub)) return fail("cityjson: " + sub);
+  if (!mesh.Check(&sub)) return fail(sub);
   if (!cameras.Check(&sub)) return fail("cameras: " + sub);
   if (!depth_noise.Check(&sub)) return fail("depth noise: " + sub);
   if (!score_noise.Check(&sub)) return fail("score noise: " + sub);
@@ -56,7 +57,7 @@ Scene BuildScene(const SynthOptions& o) {
       c.seed = o.seed;
       return MakeCityJsonScene(ReadCityJson(o.input), c);
     }
-    case SceneSource::kMesh: return MakeMeshScene(o.input, o.mesh_label);
+    case SceneSource::kMesh: return MakeMeshScene(o.input, o.mesh_label, o.mesh);
   }
   throw ValueError("unknown scene source");
 }
@@ -181,6 +182,15 @@ SynthSummary RunSynth(const SynthOptions& options) {
   j["triangles"] = s.num_triangles;
   j["samples"] = s.num_samples;
   j["hidden_samples"] = s.num_hidden_samples;
+  if (options.source == SceneSource::kMesh && !scene.solids.empty()) {
+    // Where the mesh stands, for placing an object prior on it (docs/priors.md).
+    const Solid& solid = scene.solids.back();
+    Eigen::AlignedBox3d box;
+    for (int t = solid.first_triangle; t < solid.first_triangle + solid.num_triangles; ++t)
+      for (int k = 0; k < 3; ++k) box.extend(scene.vertices[scene.triangles[t][k]]);
+    j["mesh_box_m"] = {{"min", {box.min().x(), box.min().y(), box.min().z()}},
+                       {"max", {box.max().x(), box.max().y(), box.max().z()}}};
+  }
   const std::vector<std::int64_t> counts = volume.CountVoxelsPerLabel();
   for (int l = 0; l < scene.labels.size(); ++l) j["voxels_per_label"][scene.labels[l].name] = counts[l];
   WriteTextFileAtomically(out / "synth.json", j.dump(2) + "\n");

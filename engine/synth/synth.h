@@ -21,6 +21,7 @@
 #include <string>
 
 #include "engine/synth/cityjson.h"
+#include "engine/synth/mesh_import.h"
 #include "engine/synth/noise.h"
 #include "engine/synth/render.h"
 #include "engine/synth/town.h"
@@ -47,6 +48,8 @@ struct SynthOptions {
   bool previews = false;
   TownOptions town;
   CityJsonSceneOptions cityjson;
+  // Size, ground margin and up axis of the imported mesh (kMesh).
+  MeshSceneOptions mesh;
   TrajectoryOptions cameras;
   RenderOptions render;
   DepthNoiseOptions depth_noise;

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/core/atomic_file.h"
 #include "tests/support/test_support.h"
 
@@ -32,6 +34,62 @@ TEST(ObjectPriorApp, BeetlePriorIsTrainedAndDrawn) {
       << out;
   for (const char* f : {"slice_xz.png", "slice_xy.png", "slice_yz.png"})
     EXPECT_GT(fs::file_size(dir / "plots" / f), 100u) << f;
+}
+
+// A closed box "car" (4 × 1.6 × 1.4 m) rendered on its ground slab, a prior
+// trained on the same box, placed where synth.json says the box stands: the
+// reconstruction runs with the polytopes in place and keeps the car.
+TEST(ObjectPriorApp, ReconstructUsesAPlacedObjectPrior) {
+  ScratchDir dir;
+  const std::string bin = testing::SemrecBinary().string();
+  std::string out;
+  testing::WriteBytes(dir / "box.obj",
+                      "v -2 -0.8 0\nv 2 -0.8 0\nv 2 0.8 0\nv -2 0.8 0\n"
+                      "v -2 -0.8 1.4\nv 2 -0.8 1.4\nv 2 0.8 1.4\nv -2 0.8 1.4\n"
+                      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+                      "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  ASSERT_EQ(testing::RunCommand(bin + " --log-level warn synth --mesh " + Q(dir / "box.obj") +
+                                    " --label car --mesh-margin 1.5 --voxel-size 0.2 --street-views 0"
+                                    " --orbit-views 8 --orbit-height 3 --aerial-views 1 --width 96 --height 72"
+                                    " --out " + Q(dir / "scene"), &out), 0) << out;
+  const nlohmann::json synth = nlohmann::json::parse(ReadFileToString(dir / "scene" / "synth.json"));
+  const auto& lo = synth["mesh_box_m"]["min"];
+  const auto& hi = synth["mesh_box_m"]["max"];
+  EXPECT_NEAR(hi[0].get<double>() - lo[0].get<double>(), 4.0, 1e-9);  // up axis 2: as stored
+  const std::string pose = fmt::format("{},{},{},0", 0.5 * (lo[0].get<double>() + hi[0].get<double>()),
+                                       0.5 * (lo[1].get<double>() + hi[1].get<double>()),
+                                       0.5 * (lo[2].get<double>() + hi[2].get<double>()));
+  ASSERT_EQ(testing::RunCommand(bin + " --log-level warn train-prior --object-meshes " + Q(dir / "box.obj") +
+                                    " --mesh-up-axis 2 --directions-level 1 --voxel-size 0.2 --out " +
+                                    Q(dir / "box.vdb"), &out), 0) << out;
+  ASSERT_EQ(testing::RunCommand(bin + " --log-level warn reconstruct " + Q(dir / "scene") + " --out " +
+                                    Q(dir / "r") + " --voxel-size 0.2 --iterations 400 --no-meshes --no-slices"
+                                    " --object-prior " + Q(dir / "box.vdb") + " --object-pose " + pose,
+                                &out), 0) << out;
+  const nlohmann::json summary = nlohmann::json::parse(ReadFileToString(dir / "r" / "summary.json"));
+  EXPECT_EQ(summary["object_prior"]["label"], "car");
+  EXPECT_GT(summary["object_prior"]["voxels"].get<int>(), 300);  // the 4.4×2×1.8 m prior box at 0.2 m
+  ASSERT_EQ(testing::RunCommand(bin + " eval --gt " + Q(dir / "scene") + " --result " +
+                                    Q(dir / "r" / "labels.vdb") + " --json " + Q(dir / "e.json"), &out), 0)
+      << out;
+  const nlohmann::json eval = nlohmann::json::parse(ReadFileToString(dir / "e.json"));
+  EXPECT_GT(eval["per_class_iou"]["car"].get<double>(), 0.5) << out;
+
+  // Bad combinations name the flag or the label.
+  const std::string base = bin + " reconstruct " + Q(dir / "scene") + " --out " + Q(dir / "bad");
+  EXPECT_EQ(testing::RunCommand(base + " --object-pose 0,0,0,0", &out), 1) << out;
+  EXPECT_NE(out.find("--object-pose needs --object-prior"), std::string::npos) << out;
+  EXPECT_EQ(testing::RunCommand(base + " --object-prior " + Q(dir / "box.vdb"), &out), 1) << out;
+  EXPECT_NE(out.find("--object-prior needs --object-pose"), std::string::npos) << out;
+  EXPECT_EQ(testing::RunCommand(base + " --object-prior " + Q(dir / "box.vdb") + " --object-pose " + pose +
+                                    " --object-label boat", &out), 1) << out;
+  EXPECT_NE(out.find("'boat' is not an occupied label"), std::string::npos) << out;
+  EXPECT_EQ(testing::RunCommand(base + " --object-prior " + Q(dir / "box.vdb") + " --object-pose 0,0,x,0", &out),
+            1) << out;
+  EXPECT_NE(out.find("'x' is not a finite number"), std::string::npos) << out;
+  EXPECT_EQ(testing::RunCommand(base + " --dataterm tsdf --object-prior " + Q(dir / "box.vdb") +
+                                    " --object-pose " + pose, &out), 1) << out;
+  EXPECT_NE(out.find("not tsdf"), std::string::npos) << out;
 }
 
 TEST(ObjectPriorApp, BadObjectInputsFailWithTheFileName) {
