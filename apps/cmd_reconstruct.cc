@@ -206,9 +206,8 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--object-pose", opts->object_pose,
                   "Where the object prior's reference frame stands: x,y,z,yaw_deg[,scale]");
   sub->add_option("--object-transitions", p.object_transitions,
-                  "Labels whose transitions from the object use its prior (free; free,ground)")
-      ->delimiter(',')
-      ->capture_default_str();
+                  "Labels whose transitions from the object use its prior (default: all others; free,ground)")
+      ->delimiter(',');
   sub->add_option("--object-prior-scale", p.object_prior_scale, "Multiplier of the object prior's costs")
       ->capture_default_str();
   sub->add_flag("!--no-meshes", p.write_meshes, "Do not write meshes");

@@ -5,9 +5,9 @@
 // length along x) at (x, y, z) in the dataset's frame, turned by yaw about
 // the dataset's up axis and scaled uniformly. Every problem voxel whose
 // centre falls in the prior volume gets the polytope Wulff shape of the
-// transition object → free (LabelingProblem::SetPolytopeTransition), and
-// with --object-transitions free,ground also object → ground (the object's
-// bottom then separates it from its support); the other voxels keep the prior
+// transitions from the object to every other label (or to those of
+// --object-transitions, e.g. free: the one it was trained on;
+// LabelingProblem::SetPolytopeTransition); the other voxels keep the prior
 // file's shape for those pairs.
 //
 //   ObjectPlacement place = ObjectPlacement::Load("car_prior.vdb", ParseObjectPose("0,0,0.68,90"));

@@ -217,6 +217,9 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
       throw ValueError(fmt::format("{}: object label '{}' is not an occupied label of the reconstruction ({})",
                                    options.object_prior.string(), name, names));
     }
+    if (object->others.empty())
+      for (int l = 0; l < labels.size(); ++l)
+        if (l != object->label) object->others.push_back(l);
   }
   {
     // Refuse before allocating rather than be killed by the kernel.
@@ -271,7 +274,11 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
       summary["object_prior"] = {{"file", options.object_prior.string()},
                                  {"label", labels[object->label].name},
                                  {"pose", options.object_pose.ToString()},
-                                 {"transitions", options.object_transitions},
+                                 {"transitions", [&] {
+                                    std::vector<std::string> names;
+                                    for (int l : object->others) names.push_back(labels[l].name);
+                                    return names;
+                                  }()},
                                  {"voxels", object_voxels}};
     SolverOptions solver = options.solver;
     solver.initial_primal = std::move(warm);

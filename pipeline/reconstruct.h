@@ -55,10 +55,12 @@ struct ReconstructOptions {
   std::filesystem::path object_prior;
   // Label of the reconstruction it is for (empty: the prior's own label).
   std::string object_label;
-  // The labels whose transitions from the object use it: "free" (the prior
-  // was trained on object → free) and optionally "ground", which lets the
-  // object's learned bottom separate it from its support (unseen under it).
-  std::vector<std::string> object_transitions = {"free"};
+  // The labels whose transitions from the object use it; empty = every other
+  // label. With "free" alone (the transition the prior was trained on) the
+  // solver can dodge the prior's high cost away from the learned surface by
+  // a thin layer of another label (car → clutter → free: two isotropic
+  // faces); docs/benchmarks.md, "Object shape prior: a car".
+  std::vector<std::string> object_transitions;
   ObjectPose object_pose;
   // Multiplier of the prior's distances, i.e. its weight against the data (> 0).
   double object_prior_scale = 1.0;

@@ -29,10 +29,6 @@ bool ReconstructOptions::Check(std::string* why) const {
       if (why) *why = "ReconstructOptions.object_prior needs a solver data term (tvflux or semantic), not tsdf";
       return false;
     }
-    if (object_transitions.empty()) {
-      if (why) *why = "ReconstructOptions.object_transitions is empty; give at least \"free\"";
-      return false;
-    }
     if (!(std::isfinite(object_prior_scale) && object_prior_scale > 0)) {
       if (why)
         *why = fmt::format("ReconstructOptions.object_prior_scale = {} must be > 0", object_prior_scale);

@@ -68,6 +68,8 @@ TEST(ObjectPriorApp, ReconstructUsesAPlacedObjectPrior) {
                                 &out), 0) << out;
   const nlohmann::json summary = nlohmann::json::parse(ReadFileToString(dir / "r" / "summary.json"));
   EXPECT_EQ(summary["object_prior"]["label"], "car");
+  // Default: every transition out of the car (free, ground, building, vegetation, clutter).
+  EXPECT_EQ(summary["object_prior"]["transitions"].size(), 5u) << summary["object_prior"].dump();
   EXPECT_GT(summary["object_prior"]["voxels"].get<int>(), 300);  // the 4.4×2×1.8 m prior box at 0.2 m
   ASSERT_EQ(testing::RunCommand(bin + " eval --gt " + Q(dir / "scene") + " --result " +
                                     Q(dir / "r" / "labels.vdb") + " --json " + Q(dir / "e.json"), &out), 0)
