@@ -93,8 +93,6 @@ void RunReconstruct(ReconstructCommandOptions& opts) {
   if (!opts.object_pose.empty()) {
     if (opts.pipeline.object_prior.empty()) throw ValueError("--object-pose needs --object-prior");
     opts.pipeline.object_pose = ParseObjectPose(opts.object_pose);
-  } else if (!opts.pipeline.object_prior.empty()) {
-    throw ValueError("--object-prior needs --object-pose x,y,z,yaw_deg[,scale] (where the object stands)");
   }
   if (!(opts.max_memory_gb >= 0))
     throw ValueError(fmt::format("--max-memory-gb = {} must be >= 0", opts.max_memory_gb));
@@ -204,7 +202,7 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--object-prior", p.object_prior, "Object shape prior (.vdb from train-prior --object-meshes)");
   sub->add_option("--object-label", p.object_label, "Label the object prior is for (default: the prior's)");
   sub->add_option("--object-pose", opts->object_pose,
-                  "Where the object prior's reference frame stands: x,y,z,yaw_deg[,scale]");
+                  "Where the object prior's reference frame stands: x,y,z,yaw_deg[,scale] (default: estimated)");
   sub->add_option("--object-transitions", p.object_transitions,
                   "Labels whose transitions from the object use its prior (default: all others; free,ground)")
       ->delimiter(',');

@@ -51,6 +51,8 @@ class ObjectPlacement {
   static ObjectPlacement Load(const std::filesystem::path& prior_file, const ObjectPose& pose,
                               double cost_scale = 1.0);
   const ObjectPrior& prior() const { return *prior_; }
+  const ObjectPose& pose() const { return pose_; }
+  void set_pose(const ObjectPose& pose) { pose_ = pose; }
   // Sets the polytopes of the transitions `label` → each of `others` (free
   // space, label 0, and maybe ground) in every active voxel of `problem` (laid
   // out by `spec`) that lies in the prior volume, distances × cost_scale.

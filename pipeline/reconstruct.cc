@@ -16,6 +16,7 @@
 #include "engine/volume/volume_io.h"
 #include "pipeline/coarse_to_fine.h"
 #include "pipeline/memory_estimate.h"
+#include "pipeline/object_pose_estimate.h"
 #include "pipeline/slices.h"
 #include "priors/builtin_priors.h"
 #include "priors/prior_set.h"
@@ -199,7 +200,7 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
   if (options.dataterm.kind != DataTermKind::kTsdf) priors = LoadPriors(options, labels, spec.up_axis);
   std::optional<ObjectUse> object;
   if (!options.object_prior.empty()) {
-    object = ObjectUse{ObjectPlacement::Load(options.object_prior, options.object_pose,
+    object = ObjectUse{ObjectPlacement::Load(options.object_prior, options.object_pose.value_or(ObjectPose{}),
                                              options.object_prior_scale), 0, {}};
     for (const std::string& other : options.object_transitions) {
       const int l = labels.Find(other);
@@ -252,6 +253,12 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
                                 [&](int, int) { progress.Advance(); });
     }
     summary["dataterm_stats"] = StatsJson(costs.stats);
+    std::string pose_how = "given";
+    if (object && !options.object_pose) {
+      object->placement.set_pose(
+          EstimateObjectPose(costs, object->label, labels.Find("ground"), object->placement.prior(), &pose_how));
+      SEMREC_LOG_INFO("object prior pose estimated: {}", pose_how);
+    }
     const fs::path checkpoint = out_dir / "checkpoint.solver";
     const bool resuming = options.resume && fs::exists(checkpoint);
     const std::vector<float> bottom_costs =
@@ -273,7 +280,8 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
     if (object)
       summary["object_prior"] = {{"file", options.object_prior.string()},
                                  {"label", labels[object->label].name},
-                                 {"pose", options.object_pose.ToString()},
+                                 {"pose", object->placement.pose().ToString()},
+                                 {"pose_from", pose_how},
                                  {"transitions", [&] {
                                     std::vector<std::string> names;
                                     for (int l : object->others) names.push_back(labels[l].name);

@@ -17,6 +17,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,9 @@ struct ReconstructOptions {
   // a thin layer of another label (car → clutter → free: two isotropic
   // faces); docs/benchmarks.md, "Object shape prior: a car".
   std::vector<std::string> object_transitions;
-  ObjectPose object_pose;
+  // Where the object stands; unset = estimated from the data term
+  // (pipeline/object_pose_estimate.h: one instance).
+  std::optional<ObjectPose> object_pose;
   // Multiplier of the prior's distances, i.e. its weight against the data (> 0).
   double object_prior_scale = 1.0;
   // Solver options; checkpoint_path / resume_from are set by Reconstruct.

@@ -34,10 +34,10 @@ bool ReconstructOptions::Check(std::string* why) const {
         *why = fmt::format("ReconstructOptions.object_prior_scale = {} must be > 0", object_prior_scale);
       return false;
     }
-    if (!(object_pose.center_m.allFinite() && std::isfinite(object_pose.yaw_deg) && object_pose.scale > 0 &&
-          std::isfinite(object_pose.scale))) {
+    if (object_pose && !(object_pose->center_m.allFinite() && std::isfinite(object_pose->yaw_deg) &&
+                         object_pose->scale > 0 && std::isfinite(object_pose->scale))) {
       if (why) *why = fmt::format("ReconstructOptions.object_pose = {} must be finite with scale > 0",
-                                  object_pose.ToString());
+                                  object_pose->ToString());
       return false;
     }
   }
@@ -81,7 +81,8 @@ nlohmann::json ReconstructOptions::ToJson() const {
                                 : nlohmann::json{{"file", object_prior.string()},
                                                  {"label", object_label},
                                                  {"transitions", object_transitions},
-                                                 {"pose", object_pose.ToString()},
+                                                 {"pose", object_pose ? nlohmann::json(object_pose->ToString())
+                                                                      : nlohmann::json("estimated")},
                                                  {"scale", object_prior_scale}}}};
 }
 

@@ -1,5 +1,7 @@
 // End-to-end: `semrec train-prior --object-meshes` on the two Beetle meshes,
 // `semrec show-prior` on the .vdb it writes, and bad object inputs.
+#include <cstdio>
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -77,12 +79,27 @@ TEST(ObjectPriorApp, ReconstructUsesAPlacedObjectPrior) {
   const nlohmann::json eval = nlohmann::json::parse(ReadFileToString(dir / "e.json"));
   EXPECT_GT(eval["per_class_iou"]["car"].get<double>(), 0.5) << out;
 
+  // Without --object-pose the pose comes from the data term: the box centre
+  // (its bottom on the ground top at z = 0) and its long axis along x.
+  ASSERT_EQ(testing::RunCommand(bin + " --log-level warn reconstruct " + Q(dir / "scene") + " --out " +
+                                    Q(dir / "auto") + " --voxel-size 0.2 --iterations 100 --no-meshes --no-slices"
+                                    " --object-prior " + Q(dir / "box.vdb"), &out), 0) << out;
+  const nlohmann::json autos = nlohmann::json::parse(ReadFileToString(dir / "auto" / "summary.json"));
+  double x = 0, y = 0, z = 0, yaw = 0, scale = 0;
+  ASSERT_EQ(std::sscanf(autos["object_prior"]["pose"].get<std::string>().c_str(), "%lf,%lf,%lf,%lf,%lf", &x,
+                        &y, &z, &yaw, &scale), 5) << autos["object_prior"].dump();
+  EXPECT_NEAR(x, 0.5 * (lo[0].get<double>() + hi[0].get<double>()), 0.2);
+  EXPECT_NEAR(y, 0.5 * (lo[1].get<double>() + hi[1].get<double>()), 0.2);
+  EXPECT_NEAR(z, 0.5 * (lo[2].get<double>() + hi[2].get<double>()), 0.25);
+  EXPECT_NEAR(yaw, 0.0, 5.0);
+  EXPECT_EQ(scale, 1.0);
+  EXPECT_NE(autos["object_prior"]["pose_from"].get<std::string>().find("ground top"), std::string::npos)
+      << autos["object_prior"].dump();
+
   // Bad combinations name the flag or the label.
   const std::string base = bin + " reconstruct " + Q(dir / "scene") + " --out " + Q(dir / "bad");
   EXPECT_EQ(testing::RunCommand(base + " --object-pose 0,0,0,0", &out), 1) << out;
   EXPECT_NE(out.find("--object-pose needs --object-prior"), std::string::npos) << out;
-  EXPECT_EQ(testing::RunCommand(base + " --object-prior " + Q(dir / "box.vdb"), &out), 1) << out;
-  EXPECT_NE(out.find("--object-prior needs --object-pose"), std::string::npos) << out;
   EXPECT_EQ(testing::RunCommand(base + " --object-prior " + Q(dir / "box.vdb") + " --object-pose " + pose +
                                     " --object-label boat", &out), 1) << out;
   EXPECT_NE(out.find("'boat' is not an occupied label"), std::string::npos) << out;
