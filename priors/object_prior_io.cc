@@ -239,6 +239,7 @@ void SaveObjectPrior(const std::filesystem::path& path, const ObjectPrior& prior
       } catch (const FormatError& e) {
         throw IoError(path, fmt::format("write incomplete (disk full?): {}", e.what()));
       }
+      StampContentUuid(tmp);  // same prior, same bytes
     } catch (const openvdb::Exception& e) {
       throw IoError(path, fmt::format("cannot write object prior: {}", e.what()));
     }

@@ -1,12 +1,18 @@
 #include "engine/volume/vdb_file_check.h"
 
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <string>
 
+#include <boost/uuid/name_generator_sha1.hpp>
+#include <boost/uuid/string_generator.hpp>
+#include <boost/uuid/uuid_io.hpp>
 #include <fmt/format.h>
+#include <openvdb/version.h>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
 
 namespace semrec {
@@ -116,6 +122,50 @@ void CheckVdbFileStructure(const std::filesystem::path& path) {
   if (end != r.size())
     throw FormatError(path, fmt::format("corrupt VDB file: grids end at byte {}, file has {}", end,
                                         r.size()));
+}
+
+namespace {
+
+// OpenVDB stamps every file with a random UUID (Archive::writeHeader; no API
+// sets it), so equal volumes would give different bytes. The header is: magic
+// (int64), file version, library major, minor (uint32 each), grid-offsets flag
+// (char), then the UUID as 36 ASCII characters at byte 21. We replace it with
+// a name-based (version 5, SHA-1) UUID of the file's bytes with that field
+// blanked, so equal content gives equal files and different content different
+// UUIDs (what OpenVDB uses the UUID for: telling files apart).
+constexpr size_t kUuidOffset = 8 + 3 * 4 + 1;
+constexpr size_t kUuidSize = 36;
+
+bool LooksLikeUuid(std::string_view s) {
+  if (s.size() != kUuidSize) return false;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const bool dash = i == 8 || i == 13 || i == 18 || i == 23;
+    if (dash ? s[i] != '-' : !std::isxdigit(static_cast<unsigned char>(s[i]))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void StampContentUuid(const std::filesystem::path& file) {
+  std::string bytes = ReadFileToString(file);
+  std::int64_t magic = 0;
+  if (bytes.size() >= sizeof(magic)) std::memcpy(&magic, bytes.data(), sizeof(magic));
+  if (bytes.size() < kUuidOffset + kUuidSize || magic != openvdb::OPENVDB_MAGIC ||
+      !LooksLikeUuid(std::string_view(bytes).substr(kUuidOffset, kUuidSize)))
+    throw InvariantError(fmt::format("{}: the OpenVDB header does not hold a UUID at byte {} "
+                                     "(header layout changed?)", file.string(), kUuidOffset));
+  bytes.replace(kUuidOffset, kUuidSize, kUuidSize, '0');
+  // A fixed namespace for semrec volume files (itself a random UUID).
+  const boost::uuids::uuid ns =
+      boost::uuids::string_generator()("6f1c2b9e-5d4a-4c1e-9a57-2f3e8b7d0c41");
+  const std::string uuid = boost::uuids::to_string(
+      boost::uuids::name_generator_sha1(ns)(bytes.data(), bytes.size()));
+  std::fstream out(file, std::ios::in | std::ios::out | std::ios::binary);
+  out.seekp(static_cast<std::streamoff>(kUuidOffset));
+  out.write(uuid.data(), static_cast<std::streamsize>(uuid.size()));
+  out.close();
+  if (!out) throw IoError(file, "cannot rewrite the OpenVDB file UUID");
 }
 
 }  // namespace semrec

@@ -6,6 +6,7 @@
 // last one to end exactly at its end.
 //
 //   CheckVdbFileStructure(path);   // throws FormatError naming path
+//   StampContentUuid(tmp);          // after writing: content-derived file UUID
 //   openvdb::io::File file(path.string());  file.open(false);  ...
 #pragma once
 
@@ -18,5 +19,11 @@ namespace semrec {
 // OpenVDB format versions other than 222..224 are accepted unchecked beyond
 // the header.
 void CheckVdbFileStructure(const std::filesystem::path& path);
+
+// Replaces the random UUID OpenVDB writes into every file header by a
+// name-based (SHA-1) UUID of the file's bytes, so that equal content gives
+// equal files (semrec's determinism) and different content different UUIDs.
+// InvariantError when the header does not hold a UUID where expected.
+void StampContentUuid(const std::filesystem::path& file);
 
 }  // namespace semrec

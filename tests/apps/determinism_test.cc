@@ -183,6 +183,31 @@ TEST(Determinism, EvalAndTrainPriorAreIdenticalForOneAndTwoThreads) {
   ExpectSameOutputs(dir / "t1", dir / "t2");
 }
 
+// The object prior: trained .vdb (content-derived UUID) and a reconstruction
+// with it (polytopes, estimated pose).
+TEST(Determinism, ObjectPriorTrainingAndUseAreIdenticalForOneAndTwoThreads) {
+  testing::ScratchDir dir;
+  testing::WriteBytes(dir / "box.obj",
+                      "v -1.5 -0.6 0\nv 1.5 -0.6 0\nv 1.5 0.6 0\nv -1.5 0.6 0\n"
+                      "v -1.5 -0.6 1\nv 1.5 -0.6 1\nv 1.5 0.6 1\nv -1.5 0.6 1\n"
+                      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+                      "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  RunSemrecOk("--threads 2 synth --mesh " + (dir / "box.obj").string() +
+              " --label car --mesh-margin 1 --voxel-size 0.25 --street-views 0 --orbit-views 4"
+              " --orbit-height 3 --aerial-views 1 --width 64 --height 48 --out " + (dir / "scene").string());
+  fs::create_directories(dir / "t1");
+  fs::create_directories(dir / "t2");
+  RunBoth(dir.path(), "train-prior --object-meshes " + (dir / "box.obj").string() +
+                          " --mesh-up-axis 2 --directions-level 1 --voxel-size 0.25 --out {out}/box.vdb");
+  ExpectSameOutputs(dir / "t1", dir / "t2");
+  fs::copy_file(dir / "t1" / "box.vdb", dir / "box.vdb");
+  fs::remove_all(dir / "t1");
+  fs::remove_all(dir / "t2");
+  RunBoth(dir.path(), "reconstruct " + (dir / "scene").string() + " --out {out} --voxel-size 0.25 --iterations 60"
+                          " --checkpoint-interval 0 --no-slices --object-prior " + (dir / "box.vdb").string());
+  ExpectSameOutputs(dir / "t1", dir / "t2");
+}
+
 TEST(Determinism, BenchTablesAreIdenticalForOneAndTwoThreads) {
   testing::ScratchDir dir;
   const fs::path suite = dir / "suite.json";

@@ -76,6 +76,24 @@ TEST(ObjectPriorIo, RoundTripKeepsEverything) {
   EXPECT_EQ(b.training_json, a.training_json);
 }
 
+// The same prior gives the same bytes (OpenVDB's random file UUID is
+// replaced by one derived from the content); a different prior another UUID.
+TEST(ObjectPriorIo, SamePriorSameBytes) {
+  testing::ScratchDir dir;
+  const ObjectPrior a = SmallPrior();
+  SaveObjectPrior(dir / "a.vdb", a);
+  SaveObjectPrior(dir / "b.vdb", a);
+  const std::string x = ReadFileToString(dir / "a.vdb"), y = ReadFileToString(dir / "b.vdb");
+  EXPECT_EQ(x, y);
+  ObjectPrior c = a;
+  c.distances[0] *= 0.5f;
+  SaveObjectPrior(dir / "c.vdb", c);
+  const std::string z = ReadFileToString(dir / "c.vdb");
+  ASSERT_GT(z.size(), 57u);
+  EXPECT_NE(z.substr(21, 36), x.substr(21, 36));  // the header's UUID field
+  EXPECT_EQ(LoadObjectPrior(dir / "b.vdb").distances, a.distances);
+}
+
 TEST(ObjectPriorIo, BadFilesAreFormatErrorsNamingTheFile) {
   testing::ScratchDir dir;
   const fs::path good = dir / "good.vdb";
