@@ -52,22 +52,17 @@ BlockEnergy EvaluateBlockT(const KernelContext& c, const SolverState& s, int b, 
           y[k * V + v] = xt[((i * n + j) * 3 + k) * V + v] - xt[((j * n + i) * 3 + k) * V + v];
       for (int m = c.pair_slot_begin[pair]; m < c.pair_slot_begin[pair + 1]; ++m) {
         const DualSlot& slot = c.slots[m];
-        if (c.SlotHasPolytopes(m, b)) {
-          for (int v = 0; v < V; ++v)
-            if (fl[v] & kActiveBit)
-              prim[v] += static_cast<float>(SlotSupport(c, m, b, v, w ? w[v] : 1.0,
-                                                        {y[v], y[V + v], y[2 * V + v]}));
-        } else if (slot.ball_radius >= 0) {
+        if (slot.ball_radius >= 0 && !c.SlotHasPolytopes(m, b)) {
           const float r = slot.ball_radius;
           for (int v = 0; v < V; ++v) {
             const float len = std::sqrt(y[v] * y[v] + y[V + v] * y[V + v] + y[2 * V + v] * y[2 * V + v]);
             prim[v] += (w ? w[v] : 1.0f) * r * len;
           }
-        } else {
+        } else {  // general shapes and object-prior polytopes, per voxel
           for (int v = 0; v < V; ++v)
             if (fl[v] & kActiveBit)
-              prim[v] += static_cast<float>(
-                  (w ? w[v] : 1.0) * slot.shape.Support(Eigen::Vector3d(y[v], y[V + v], y[2 * V + v])));
+              prim[v] += static_cast<float>(SlotSupport(c, m, b, v, w ? w[v] : 1.0,
+                                                        {y[v], y[V + v], y[2 * V + v]}));
         }
       }
     }

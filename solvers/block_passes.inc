@@ -292,23 +292,14 @@ void TransitionDualPassT(const KernelContext& c, float theta, SolverState* s, in
     float* __restrict q0 = p + (m * 3 + 0) * V;
     float* __restrict q1 = p + (m * 3 + 1) * V;
     float* __restrict q2 = p + (m * 3 + 2) * V;
-    if (c.SlotHasPolytopes(m, b)) {  // object prior: per-voxel shapes
-      for (int v = 0; v < V; ++v) {
-        if (!(fl[v] & kActiveBit) || !(fl[v] & 7)) continue;
-        const Eigen::Vector3d q = ProjectSlotVoxel(c, m, b, v, w ? w[v] : 1.0, {q0[v], q1[v], q2[v]});
-        q0[v] = static_cast<float>(q.x()), q1[v] = static_cast<float>(q.y()), q2[v] = static_cast<float>(q.z());
-      }
-      continue;
-    }
-    if (slot.ball_radius >= 0) {
+    if (slot.ball_radius >= 0 && !c.SlotHasPolytopes(m, b)) {
       BallProject(q0, q1, q2, w, slot.ball_radius);
       continue;
     }
-    for (int v = 0; v < V; ++v) {  // general shapes: exact projection, per voxel
+    // General shapes and object-prior polytopes: exact projection, per voxel.
+    for (int v = 0; v < V; ++v) {
       if (!(fl[v] & kActiveBit) || !(fl[v] & 7)) continue;
-      const double wv = w ? w[v] : 1.0;
-      Eigen::Vector3d q(q0[v], q1[v], q2[v]);
-      q = wv > 0 ? Eigen::Vector3d(slot.shape.Project(q / wv) * wv) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d q = ProjectSlotVoxel(c, m, b, v, w ? w[v] : 1.0, {q0[v], q1[v], q2[v]});
       q0[v] = static_cast<float>(q.x()), q1[v] = static_cast<float>(q.y()), q2[v] = static_cast<float>(q.z());
     }
   }

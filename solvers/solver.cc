@@ -233,16 +233,10 @@ double LabelingEnergy(const LabelingProblem& problem, const std::vector<std::uin
         it->second[d] += a < c ? 1.0 : -1.0;
       }
       const double w = weights.empty() ? 1.0 : weights[k];
-      for (const auto& [pair, y] : ys) {
-        int i = 0;
-        while (problem.priors().PairIndex(i, n - 1) < pair) ++i;
-        const int j = pair - problem.priors().PairIndex(i, i + 1) + i + 1;
-        const int m0 = ctx.pair_slot_begin[pair];
-        if (ctx.slot_polytope[m0] >= 0)  // one summand, maybe a per-voxel polytope
-          e += SlotSupport(ctx, m0, b, v, w, y);
-        else
-          e += w * problem.priors().Get(i, j).Support(y);
-      }
+      // φ of a Minkowski sum is the sum of its summands' (slots'), polytopes included.
+      for (const auto& [pair, y] : ys)
+        for (int m = ctx.pair_slot_begin[pair]; m < ctx.pair_slot_begin[pair + 1]; ++m)
+          e += SlotSupport(ctx, m, b, v, w, y);
     }
   return e;
 }

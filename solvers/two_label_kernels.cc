@@ -96,7 +96,6 @@ BlockEnergy TwoLabelEvaluateBlock(const KernelContext& c, const SolverState& s, 
   const float* u = s.x.data() + static_cast<size_t>(b) * V;
   const float* rho = c.problem->costs().data() + static_cast<size_t>(b) * 2 * V;
   const auto& weights = c.problem->prior_weights();
-  const WulffPrior& prior = c.problem->priors().Get(0, 1);
   BlockEnergy e;
   for (int v = 0; v < static_cast<int>(V); ++v) {
     const std::uint8_t f = c.flags[static_cast<size_t>(b) * V + v];
@@ -111,10 +110,7 @@ BlockEnergy TwoLabelEvaluateBlock(const KernelContext& c, const SolverState& s, 
         grad[k] = static_cast<double>(s.x[static_cast<size_t>(nb) * V + nv]) - u[v];
       }
     const double w = weights.empty() ? 1.0 : weights[static_cast<size_t>(b) * V + v];
-    if (c.HasPolytopes(b))
-      for (size_t m = 0; m < c.slots.size(); ++m) e.primal += SlotSupport(c, static_cast<int>(m), b, v, w, grad);
-    else
-      e.primal += w * prior.Support(grad);
+    for (size_t m = 0; m < c.slots.size(); ++m) e.primal += SlotSupport(c, static_cast<int>(m), b, v, w, grad);
   }
   return e;
 }
