@@ -75,11 +75,24 @@ EvalReport Evaluate(const LabeledVolume& gt, const std::vector<InterfaceSample>&
       r.recall = r.surface.recall[k];
       r.f_score = r.surface.f_score[k];
     }
-  r.hidden_recall = HiddenRecall(gt_samples, res_samples, r.tau_m);
   r.hidden = HiddenRecallByPair(gt_samples, res_samples, r.tau_m);
+  r.hidden_recall = r.hidden.semantic;
   for (const auto& s : gt_samples) r.num_hidden_samples += s.visible ? 0 : 1;
   return r;
 }
+
+namespace {
+
+// "ground|building": the GT names of a hidden pair (a label index past the
+// GT set, a result-only label, by its number).
+std::string PairName(const VolumeMetrics& volume, const HiddenPairRecall& p) {
+  auto name = [&](std::int32_t l) {
+    return l < static_cast<std::int32_t>(volume.gt_names.size()) ? volume.gt_names[l] : std::to_string(l);
+  };
+  return name(p.label_lo) + "|" + name(p.label_hi);
+}
+
+}  // namespace
 
 nlohmann::json EvalReport::ToJson() const {
   using json = nlohmann::json;
@@ -112,12 +125,8 @@ nlohmann::json EvalReport::ToJson() const {
   j["num_hidden_samples"] = num_hidden_samples;
   j["hidden_recall_geometric"] = hidden.geometric ? json(*hidden.geometric) : json(nullptr);
   json pairs = json::object();
-  for (const auto& p : hidden.per_pair) {
-    auto name = [&](std::int32_t l) {
-      return l < static_cast<std::int32_t>(volume.gt_names.size()) ? volume.gt_names[l] : std::to_string(l);
-    };
-    pairs[name(p.label_lo) + "|" + name(p.label_hi)] = {{"hidden", p.hidden}, {"recall", p.recall}};
-  }
+  for (const auto& p : hidden.per_pair)
+    pairs[PairName(volume, p)] = {{"hidden", p.hidden}, {"recall", p.recall}};
   j["hidden_recall_per_pair"] = pairs;
   j["reproj_miou"] = reproj ? json(reproj->miou) : json(nullptr);
   j["reproj"] = reproj ? reproj->ToJson() : json(nullptr);
@@ -141,12 +150,8 @@ std::string FormatEvalTable(const EvalReport& r) {
   for (size_t g = 1; g < r.volume.gt_names.size(); ++g) row("  iou " + r.volume.gt_names[g], opt(r.volume.iou[g]));
   row("free_iou", opt(r.volume.free_iou));
   row("hidden_recall", fmt::format("{} ({} hidden GT samples)", opt(r.hidden_recall), r.num_hidden_samples));
-  for (const auto& p : r.hidden.per_pair) {
-    auto name = [&](std::int32_t l) {
-      return l < static_cast<std::int32_t>(r.volume.gt_names.size()) ? r.volume.gt_names[l] : std::to_string(l);
-    };
-    row("  " + name(p.label_lo) + "|" + name(p.label_hi), fmt::format("{:.4f} ({} samples)", p.recall, p.hidden));
-  }
+  for (const auto& p : r.hidden.per_pair)
+    row("  " + PairName(r.volume, p), fmt::format("{:.4f} ({} samples)", p.recall, p.hidden));
   row("  geometric", opt(r.hidden.geometric));
   if (r.reproj) {
     row("reproj_miou", fmt::format("{:.4f} ({} views, {} pixels, pixel accuracy {:.4f})", r.reproj->miou,

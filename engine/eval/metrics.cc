@@ -137,31 +137,24 @@ HiddenRecallDetails HiddenRecallByPair(const std::vector<InterfaceSample>& gt,
   for (auto& [k, pts] : by_pair) index.emplace(k, PointIndex(std::move(pts)));
   const PointIndex any(std::move(all));
   std::map<std::pair<std::int32_t, std::int32_t>, std::pair<std::int64_t, std::int64_t>> counts;
-  std::int64_t hidden = 0, near_any = 0;
+  std::int64_t hidden = 0, found = 0, near_any = 0;
   for (const auto& s : gt) {
     if (s.visible) continue;
     ++hidden;
     auto& [h, f] = counts[key(s)];
     ++h;
     const auto it = index.find(key(s));
-    if (it != index.end() && it->second.NearestDistance(s.position_m) <= tau_m) ++f;
+    if (it != index.end() && it->second.NearestDistance(s.position_m) <= tau_m) ++f, ++found;
     if (any.NearestDistance(s.position_m) <= tau_m) ++near_any;
   }
   HiddenRecallDetails out;
   for (const auto& [k, hf] : counts)
     out.per_pair.push_back({k.first, k.second, hf.first, static_cast<double>(hf.second) / hf.first});
-  if (hidden > 0) out.geometric = static_cast<double>(near_any) / static_cast<double>(hidden);
+  if (hidden > 0) {
+    out.semantic = static_cast<double>(found) / static_cast<double>(hidden);
+    out.geometric = static_cast<double>(near_any) / static_cast<double>(hidden);
+  }
   return out;
-}
-
-std::optional<double> HiddenRecall(const std::vector<InterfaceSample>& gt,
-                                   const std::vector<InterfaceSample>& result, double tau_m) {
-  std::int64_t hidden = 0;
-  double found = 0;
-  for (const HiddenPairRecall& p : HiddenRecallByPair(gt, result, tau_m).per_pair)
-    hidden += p.hidden, found += p.recall * static_cast<double>(p.hidden);
-  if (hidden == 0) return std::nullopt;
-  return std::round(found) / static_cast<double>(hidden);
 }
 
 }  // namespace semrec

@@ -5,7 +5,7 @@
 //
 //   SurfaceMetrics s = ComputeSurfaceMetrics(result_points, gt_points, {0.1, 0.25, 0.5});
 //   VolumeMetrics v = ComputeVolumeMetrics(gt_labels_set, gt_dense, result_set, result_on_gt);
-//   double h = HiddenRecall(gt_samples, result_samples_in_gt_ids, 0.5);
+//   HiddenRecallDetails h = HiddenRecallByPair(gt_samples, result_samples_in_gt_ids, 0.5);
 #pragma once
 
 #include <cstdint>
@@ -66,16 +66,12 @@ VolumeMetrics ComputeVolumeMetrics(const LabelSet& gt_labels, std::span<const st
 // GT label index of each result label by name, -1 when absent.
 std::vector<int> MatchLabelsByName(const LabelSet& gt, const LabelSet& result);
 
-// Share of GT samples with visible == 0 that have a result sample with the
-// same unordered label pair (result labels already in GT ids) within tau_m.
-// nullopt when no GT sample is hidden.
-std::optional<double> HiddenRecall(const std::vector<InterfaceSample>& gt,
-                                   const std::vector<InterfaceSample>& result, double tau_m);
-
-// The hidden GT samples in detail: per unordered GT label pair (lo < hi) the
-// count and the share found as above, and the geometric share found by a
-// result sample of any label pair (the only hidden recall a two-label result
-// can have).
+// The GT samples with visible == 0 against the result samples (labels
+// already in GT ids): `semantic` is the share that have a result sample with
+// the same unordered label pair within tau_m (hidden_recall), per_pair the same
+// per GT label pair (lo < hi), `geometric` the share with a result sample of
+// any label pair within tau_m (the only hidden recall a two-label result can
+// have). Both nullopt when no GT sample is hidden.
 struct HiddenPairRecall {
   std::int32_t label_lo = 0, label_hi = 0;
   std::int64_t hidden = 0;
@@ -83,7 +79,8 @@ struct HiddenPairRecall {
 };
 struct HiddenRecallDetails {
   std::vector<HiddenPairRecall> per_pair;  // sorted by pair
-  std::optional<double> geometric;         // nullopt when no GT sample is hidden
+  std::optional<double> semantic;
+  std::optional<double> geometric;
 };
 HiddenRecallDetails HiddenRecallByPair(const std::vector<InterfaceSample>& gt,
                                        const std::vector<InterfaceSample>& result, double tau_m);
