@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
+#include "engine/camera/up_axis.h"
 #include "engine/core/errors.h"
 #include "priors/object_prior_io.h"
 #include "priors/object_prior_lookup.h"
@@ -14,11 +15,7 @@
 namespace semrec {
 
 Eigen::Matrix4d ObjectPose::WorldFromReference(int up_axis) const {
-  SEMREC_CHECK(up_axis >= 0 && up_axis < 3, "up axis {}", up_axis);
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Zero();  // columns: images of reference x, y, z
-  axes((up_axis + 1) % 3, 0) = 1.0;
-  axes((up_axis + 2) % 3, 1) = 1.0;
-  axes(up_axis, 2) = 1.0;
+  const Eigen::Matrix3d axes = ZUpFromAxis(up_axis).transpose();  // world from a z-up reference
   const double yaw = yaw_deg * 3.14159265358979323846 / 180.0;
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
@@ -81,8 +78,8 @@ std::int64_t ObjectPlacement::AddTo(const GridSpec& spec, int label, const std::
   const BlockGrid& blocks = problem->blocks();
   for (int b = 0; b < blocks.size(); ++b)
     for (int v = 0; v < kBlockVoxels; ++v) {
+      if (!problem->active()[static_cast<size_t>(b) * kBlockVoxels + v]) continue;
       const Eigen::Vector3i ijk = kBlockDim * blocks.coord(b) + Eigen::Vector3i(v % 8, (v / 8) % 8, v / 64);
-      if (!problem->IsActive(ijk)) continue;
       const Eigen::Vector3d world = spec.VoxelCenter(ijk);
       if (!lookup.InsideVolume(world)) continue;
       lookup.Distances(world, d.data());

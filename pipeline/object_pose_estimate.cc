@@ -8,16 +8,10 @@
 #include <fmt/format.h>
 
 #include "engine/core/errors.h"
+#include "engine/eval/metrics.h"
 
 namespace semrec {
 namespace {
-
-double Median(std::vector<double> v) {
-  SEMREC_CHECK(!v.empty(), "median of nothing");
-  const size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
-  return v[m];
-}
 
 // Index of the cheapest label of voxel v in block b (lowest index on ties).
 int Cheapest(const UnaryVolume& costs, int b, int v) {
@@ -50,7 +44,7 @@ ObjectPose EstimateObjectPose(const UnaryVolume& costs, int object_label, int gr
   // Horizontal position and heading.
   std::vector<double> a, c;
   for (const auto& p : object) a.push_back(p[h1]), c.push_back(p[h2]);
-  const double ca = Median(a), cc = Median(c);
+  const double ca = Percentile(a, 0.5), cc = Percentile(c, 0.5);
   double saa = 0, scc = 0, sac = 0;
   for (const auto& p : object) {
     const double da = p[h1] - ca, dc = p[h2] - cc;
@@ -90,7 +84,7 @@ ObjectPose EstimateObjectPose(const UnaryVolume& costs, int object_label, int gr
   if (tops.size() >= 8) {
     std::vector<double> t;
     for (const auto& [k, z] : tops) t.push_back(z);
-    support = Median(t) + 0.5 * spec.voxel_size_m;
+    support = Percentile(t, 0.5) + 0.5 * spec.voxel_size_m;
     from = fmt::format("ground top of {} columns around it", tops.size());
   } else {
     support = object.front()[up];

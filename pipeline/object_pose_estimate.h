@@ -2,7 +2,7 @@
 // --object-pose is not given, from the data term alone (docs/priors.md,
 // "In a reconstruction"):
 // - the voxels whose cheapest data cost is the object's label give its
-//   horizontal position (per-axis median) and its heading (principal axis of
+//   horizontal position (per-axis lower median) and its heading (principal axis of
 //   their horizontal spread; the prior's length runs along its reference x,
 //   and front and back are not told apart: yaw in (−90°, 90°]);
 // - the ground voxels (cheapest label "ground") in a ring around it give the

@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include "engine/camera/up_axis.h"
 #include "engine/core/errors.h"
 
 namespace semrec {
@@ -120,13 +121,7 @@ Eigen::Matrix4d NormalizingAlignment(const TriMesh& mesh, const std::string& nam
   const double extent = box.isEmpty() ? 0.0 : box.sizes().maxCoeff();
   if (!(std::isfinite(extent) && extent > 0))
     throw ValueError(fmt::format("training mesh '{}': zero or non-finite extent ({})", name, extent));
-  // Cyclic permutation (a rotation) taking the mesh's up axis a to z:
-  // (c_{a+1}, c_{a+2}, c_a).
-  const int a = options.mesh_up_axis;
-  Eigen::Matrix3d perm = Eigen::Matrix3d::Zero();
-  perm(0, (a + 1) % 3) = 1;
-  perm(1, (a + 2) % 3) = 1;
-  perm(2, a) = 1;
+  const Eigen::Matrix3d perm = ZUpFromAxis(options.mesh_up_axis);  // a rotation
   const double s = options.reference_extent_m / extent;
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   m.topLeftCorner<3, 3>() = s * perm;

@@ -5,4 +5,5 @@ list(APPEND SEMREC_ENGINE_SOURCES
 list(APPEND SEMREC_ENGINE_HEADERS
   camera/camera.h
   camera/camera_model.h
-  camera/rigid3d.h)
+  camera/rigid3d.h
+  camera/up_axis.h)

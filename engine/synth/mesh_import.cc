@@ -7,6 +7,7 @@
 #include <assimp/scene.h>
 #include <fmt/format.h>
 
+#include "engine/camera/up_axis.h"
 #include "engine/core/errors.h"
 #include "engine/synth/town.h"
 
@@ -55,6 +56,7 @@ Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
   }
   if (!ai || !ai->mRootNode)
     throw IoError(path, fmt::format("Assimp cannot read it: {}", importer.GetErrorString()));
+  const Eigen::Matrix3d zup_from_file = ZUpFromAxis(options.up_axis);
   std::vector<Eigen::Vector3d> verts;
   std::vector<Eigen::Vector3i> tris;
   for (unsigned m = 0; m < ai->mNumMeshes; ++m) {
@@ -62,9 +64,7 @@ Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
     const int base = static_cast<int>(verts.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
-      const double c[3] = {p.x, p.y, p.z};
-      const int a = options.up_axis;
-      verts.emplace_back(c[(a + 1) % 3], c[(a + 2) % 3], c[a]);
+      verts.push_back(zup_from_file * Eigen::Vector3d(p.x, p.y, p.z));
       if (!verts.back().allFinite()) throw FormatError(path, fmt::format("vertex {} is not finite", v));
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {

@@ -1,8 +1,7 @@
 // Any mesh Assimp reads (OBJ, PLY, OFF, AC3D, STL, ...) as one closed solid of
 // one class on a ground slab, for `semrec synth --mesh FILE --label NAME`.
-// The mesh's `up_axis` becomes +z by the cyclic permutation (c_{a+1}, c_{a+2},
-// c_a) (as the object prior's normalisation, priors/object_prior.h: a y-up OBJ
-// gets x = z, y = x, z = y), then it is centred horizontally and stood on the
+// The mesh's `up_axis` becomes +z by ZUpFromAxis (engine/camera/up_axis.h,
+// as the object prior's normalisation: a y-up OBJ gets x = z, y = x, z = y), then it is centred horizontally and stood on the
 // ground (its lowest point 5 cm below the terrain), units taken as metres;
 // `scale_to_m` resizes it so that its largest extent becomes that many metres
 // (0 = keep).

@@ -19,7 +19,6 @@
 #pragma once
 
 #include <filesystem>
-
 #include <optional>
 #include <string>
 
