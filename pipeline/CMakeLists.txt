@@ -7,5 +7,5 @@ semrec_add_library(pipeline
 if(SEMREC_SANITIZE)
   # GCC 12 reports a false -Wmaybe-uninitialized inside std::regex when
   # sanitizers instrument it.
-  set_source_files_properties(bench_suite.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  set_source_files_properties(bench_suite.cc PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()

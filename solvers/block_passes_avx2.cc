@@ -12,7 +12,13 @@
 #include "solvers/block_passes.h"
 
 #if defined(__x86_64__)
+#if defined(__clang__)
+// clang has no #pragma GCC target; the attribute goes on every function up to
+// the pop at the end of the file (clang 14 has no prefer-vector-width here).
+#pragma clang attribute push(__attribute__((target("avx2,fma,f16c"))), apply_to = function)
+#else
 #pragma GCC target("avx2,fma,f16c")
+#endif
 #define SEMREC_PASSES_F16C 1  // the pragma does not define __F16C__ in GCC 12
 #else
 #define SEMREC_PASSES_F16C 0
@@ -29,3 +35,7 @@ namespace {
 
 }  // namespace passes_avx2
 }  // namespace semrec
+
+#if defined(__x86_64__) && defined(__clang__)
+#pragma clang attribute pop
+#endif

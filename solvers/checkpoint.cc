@@ -119,7 +119,7 @@ SolverState ReadCheckpoint(const std::filesystem::path& path) {
   }
   auto read_floats = [&](std::vector<float>* vec, size_t n) {
     vec->resize(n);
-    std::memcpy(vec->data(), in.data() + pos, n * 4);
+    if (n > 0) std::memcpy(vec->data(), in.data() + pos, n * 4);  // data() may be null when empty
     pos += n * 4;
     for (size_t k = 0; k < n; ++k)
       if (!std::isfinite((*vec)[k]))
@@ -128,7 +128,7 @@ SolverState ReadCheckpoint(const std::filesystem::path& path) {
   };
   auto read_halves = [&](std::vector<std::uint16_t>* vec, size_t n) {
     vec->resize(n);
-    std::memcpy(vec->data(), in.data() + pos, n * 2);
+    if (n > 0) std::memcpy(vec->data(), in.data() + pos, n * 2);
     pos += n * 2;
     for (size_t k = 0; k < n; ++k)
       if (((*vec)[k] & 0x7c00) == 0x7c00)  // exponent all ones: inf or NaN

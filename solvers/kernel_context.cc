@@ -4,12 +4,20 @@
 #include <cstring>
 
 #include <fmt/format.h>
+#if !defined(__FLT16_MANT_DIG__)
+#include <Imath/half.h>
+#endif
 
 #include "engine/core/errors.h"
 #include "priors/object_prior_projection.h"
 
 namespace semrec {
 
+// GCC has _Float16 on x86-64 (what the measured figures use); clang 14 does
+// not (the sanitizer tree, scripts/test-sanitizers), and gets Imath's
+// conversions: the same IEEE round-to-nearest-even, the same bits
+// (tests/solvers/half_test.cc compares the two).
+#if defined(__FLT16_MANT_DIG__)
 std::uint16_t FloatToHalf(float f) {
   const _Float16 h = static_cast<_Float16>(f);
   std::uint16_t u;
@@ -22,6 +30,11 @@ float HalfToFloat(std::uint16_t u) {
   std::memcpy(&h, &u, 2);
   return static_cast<float>(h);
 }
+#else
+std::uint16_t FloatToHalf(float f) { return imath_float_to_half(f); }
+
+float HalfToFloat(std::uint16_t u) { return imath_half_to_float(u); }
+#endif
 
 KernelContext BuildKernelContext(const LabelingProblem& problem) {
   KernelContext c;

@@ -5,16 +5,30 @@
 // thread with identical results.
 
 #include <cstdlib>
+#if defined(__x86_64__)
+#include <cpuid.h>
+#endif
 
 #include "solvers/block_passes.h"
 #include "solvers/kernel_context.h"
 
 namespace semrec {
 
+#if defined(__x86_64__)
+// F16C from CPUID leaf 1 (ECX bit 29): clang 14's __builtin_cpu_supports
+// does not know "f16c".
+namespace {
+bool CpuHasF16c() {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  return __get_cpuid(1, &a, &b, &c, &d) != 0 && (c & bit_F16C) != 0;
+}
+}  // namespace
+#endif
+
 bool UseAvx2Passes() {
 #if defined(__x86_64__)
   static const bool use = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-                          __builtin_cpu_supports("f16c") &&
+                          CpuHasF16c() &&
                           std::getenv("SEMREC_SOLVER_BASELINE") == nullptr;
   return use;
 #else

@@ -2,7 +2,12 @@
 // the labels equal those of the single-precision solve on structured scenes
 // wherever that solve decides the voxel,
 // the energies agree closely, and checkpoints of it round-trip and resume.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <random>
+
+#include <Imath/half.h>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +56,29 @@ TEST(HalfPrecision, ConversionRoundsToNearest) {
   EXPECT_EQ(HalfToFloat(0x3555), 0.333251953125f);  // nearest binary16 to 1/3
   EXPECT_EQ(HalfToFloat(FloatToHalf(1.0f / 3.0f)), 0.333251953125f);
   EXPECT_EQ(HalfToFloat(FloatToHalf(1.0f + 1.0f / 4096)), 1.0f);  // tie to even
+}
+
+// Against a second implementation (Imath, OpenEXR's half): every half value
+// converts back and forth bit for bit, and floats across the whole range
+// (subnormal, normal, ties, overflow to infinity) round to the same half.
+TEST(HalfPrecision, ConversionMatchesImath) {
+  for (std::uint32_t h = 0; h <= 0xffff; ++h) {
+    const auto bits = static_cast<std::uint16_t>(h);
+    if ((bits & 0x7c00) == 0x7c00 && (bits & 0x03ff) != 0) continue;  // NaN payloads
+    ASSERT_EQ(HalfToFloat(bits), imath_half_to_float(bits)) << std::hex << h;
+    ASSERT_EQ(FloatToHalf(imath_half_to_float(bits)), bits) << std::hex << h;
+  }
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<std::uint32_t> any;
+  for (int k = 0; k < 1000000; ++k) {
+    std::uint32_t u = any(rng);
+    // Half the draws near half's range (|x| < 2^17), where the rounding matters.
+    if (k % 2 == 0) u = (u & 0x80000000u) | (0x30000000u + (u & 0x0fffffffu) % 0x18000000u);
+    float f;
+    std::memcpy(&f, &u, 4);
+    if (std::isnan(f)) continue;
+    ASSERT_EQ(FloatToHalf(f), imath_float_to_half(f)) << f;
+  }
 }
 
 TEST(HalfPrecision, SameLabelsAsSinglePrecision) {
