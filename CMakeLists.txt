@@ -31,6 +31,11 @@ if(SEMREC_SANITIZE)
     # GCC 12 reports false -Wmaybe-uninitialized inside std::regex and
     # std::function when sanitizers instrument them (any file using <regex>).
     add_compile_options(-Wno-maybe-uninitialized)
+  elseif(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # oneTBB 2021.8's concurrent_hash_map casts its marker 0x3 to a node
+    # pointer inside every OpenVDB tree; clang's alignment check reports it
+    # (GCC's does not). Not instrumented there; every other report is fatal.
+    add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/scripts/sanitizer-ignorelist.txt)
   endif()
 endif()
 
