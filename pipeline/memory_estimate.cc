@@ -1,5 +1,6 @@
 #include "pipeline/memory_estimate.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -16,8 +17,11 @@ double MiB(std::int64_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1
 }  // namespace
 
 std::string MemoryEstimate::Breakdown() const {
-  return fmt::format("data term {:.0f} MiB, problem {:.0f} MiB, solver {:.0f} MiB, outputs {:.0f} MiB",
-                     MiB(dataterm_bytes), MiB(problem_bytes), MiB(solver_bytes), MiB(output_bytes));
+  std::string text =
+      fmt::format("data term {:.0f} MiB, problem {:.0f} MiB, solver {:.0f} MiB, outputs {:.0f} MiB",
+                  MiB(dataterm_bytes), MiB(problem_bytes), MiB(solver_bytes), MiB(output_bytes));
+  if (object_prior_bytes > 0) text += fmt::format(", object prior {:.0f} MiB", MiB(object_prior_bytes));
+  return text;
 }
 
 MemoryEstimate EstimateReconstructMemory(const GridSpec& spec, int num_labels, int num_slots,
@@ -45,6 +49,20 @@ MemoryEstimate EstimateReconstructMemory(const GridSpec& spec, int num_labels, i
     e.solver_bytes = v * (4 * (2 * n + 6 * n) + (half_precision ? 2 : 4) * wide);
   }
   return e;
+}
+
+std::int64_t EstimateObjectPriorMemory(const ObjectPrior& prior, double scale, const GridSpec& spec) {
+  const std::int64_t m = prior.num_directions();
+  const std::int64_t loaded = 4 * static_cast<std::int64_t>(prior.slot.size() + prior.distances.size());
+  // The placed prior volume in voxels of the grid: a (across) x b x c (up).
+  const double to_voxels = scale * prior.grid.voxel_size_m / spec.voxel_size_m;
+  const double a = prior.grid.dims.x() * to_voxels, b = prior.grid.dims.y() * to_voxels;
+  const double c = prior.grid.dims.z() * to_voxels;
+  const double across = a * b + (a + b) + 1.0;  // area + perimeter / 2 + 1
+  const BlockLayout layout(spec);
+  const std::int64_t v = static_cast<std::int64_t>(layout.num_blocks()) * kDataBlockVoxels;
+  const double placed = std::min(static_cast<double>(v), across * std::floor(c + 1.0));
+  return loaded + 4 * v + 4 * m * static_cast<std::int64_t>(std::ceil(placed));
 }
 
 void CheckMemoryBudget(const MemoryEstimate& estimate, std::int64_t limit_bytes,

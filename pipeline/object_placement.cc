@@ -74,20 +74,22 @@ std::int64_t ObjectPlacement::AddTo(const GridSpec& spec, int label, const std::
   const int m = lookup.num_directions();
   std::vector<double> d(m);
   std::vector<float> f(m);
-  std::int64_t count = 0;
   const BlockGrid& blocks = problem->blocks();
+  // Two passes: count the voxels in the prior volume, reserve exactly, fill.
+  std::vector<Eigen::Vector3i> inside;
   for (int b = 0; b < blocks.size(); ++b)
     for (int v = 0; v < kBlockVoxels; ++v) {
       if (!problem->active()[static_cast<size_t>(b) * kBlockVoxels + v]) continue;
       const Eigen::Vector3i ijk = kBlockDim * blocks.coord(b) + Eigen::Vector3i(v % 8, (v / 8) % 8, v / 64);
-      const Eigen::Vector3d world = spec.VoxelCenter(ijk);
-      if (!lookup.InsideVolume(world)) continue;
-      lookup.Distances(world, d.data());
-      for (int k = 0; k < m; ++k) f[k] = static_cast<float>(cost_scale_ * d[k]);
-      problem->SetVoxelPolytope(ijk, f.data());
-      ++count;
+      if (lookup.InsideVolume(spec.VoxelCenter(ijk))) inside.push_back(ijk);
     }
-  return count;
+  problem->ReserveVoxelPolytopes(static_cast<std::int64_t>(inside.size()));
+  for (const Eigen::Vector3i& ijk : inside) {
+    lookup.Distances(spec.VoxelCenter(ijk), d.data());
+    for (int k = 0; k < m; ++k) f[k] = static_cast<float>(cost_scale_ * d[k]);
+    problem->SetVoxelPolytope(ijk, f.data());
+  }
+  return static_cast<std::int64_t>(inside.size());
 }
 
 }  // namespace semrec

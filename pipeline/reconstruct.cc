@@ -229,9 +229,12 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
       for (int i = 0; i < priors->num_labels(); ++i)
         for (int j = i + 1; j < priors->num_labels(); ++j)
           slots += static_cast<int>(priors->Get(i, j).summands.size());
-    const MemoryEstimate estimate =
+    MemoryEstimate estimate =
         EstimateReconstructMemory(spec, labels.size(), slots, options.dataterm.kind,
                                   options.solver.half_precision_storage);
+    if (object)
+      estimate.object_prior_bytes =
+          EstimateObjectPriorMemory(object->placement.prior(), object->placement.pose().scale, spec);
     summary["memory_estimate_bytes"] = estimate.total();
     CheckMemoryBudget(estimate, options.max_memory_bytes, spec);
   }

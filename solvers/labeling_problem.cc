@@ -137,6 +137,11 @@ void LabelingProblem::SetVoxelPolytope(const Eigen::Vector3i& voxel, const float
   std::copy(distances, distances + m, polytopes_.distances.begin() + static_cast<std::ptrdiff_t>(s * m));
 }
 
+void LabelingProblem::ReserveVoxelPolytopes(std::int64_t voxels) {
+  if (polytopes_.empty()) throw ValueError("ReserveVoxelPolytopes before SetPolytopeTransition");
+  if (voxels > 0) polytopes_.distances.reserve(static_cast<size_t>(voxels) * polytopes_.num_normals());
+}
+
 std::int64_t LabelingProblem::num_active_voxels() const {
   std::int64_t n = 0;
   for (auto a : active_) n += a != 0;

@@ -106,6 +106,10 @@ class LabelingProblem {
   void SetPolytopeTransition(int a, int b, std::vector<Eigen::Vector3d> normals);
   // normals().size() distances for this voxel (replaces earlier ones).
   void SetVoxelPolytope(const Eigen::Vector3i& voxel, const float* distances);
+  // Room for the distances of `voxels` polytope voxels (after the first
+  // SetPolytopeTransition), so that the storage is what the memory guard
+  // counted rather than up to twice that from vector growth.
+  void ReserveVoxelPolytopes(std::int64_t voxels);
   const VoxelPolytopes& polytopes() const { return polytopes_; }
 
   int num_labels() const { return num_labels_; }

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/errors.h"
+#include "pipeline/memory_estimate.h"
 #include "priors/object_prior_io.h"
 #include "priors/object_prior_lookup.h"
 #include "tests/priors/object_prior_test_util.h"
@@ -55,14 +56,19 @@ TEST(ObjectPose, WorldFromReferenceTurnsAboutTheUpAxis) {
   EXPECT_NEAR((y_up.topLeftCorner<3, 3>().determinant()), 8.0, 1e-12);
 }
 
-TEST(ObjectPlacement, VoxelsInThePriorVolumeGetItsPolytopes) {
+// A car-sized ellipsoid's prior: 42 directions, 0.2 m voxels, z up.
+ObjectPrior EllipsoidPrior() {
   ObjectPriorOptions o;
   o.object_label = "car";
   o.directions_level = 1;
   o.voxel_size_m = 0.2;
   o.reference_extent_m = 3.0;
   o.mesh_up_axis = 2;
-  const ObjectPrior prior = TrainObjectPrior({{"e", testing::UvEllipsoid({1.5, 0.8, 0.6}, 16)}}, o);
+  return TrainObjectPrior({{"e", testing::UvEllipsoid({1.5, 0.8, 0.6}, 16)}}, o);
+}
+
+TEST(ObjectPlacement, VoxelsInThePriorVolumeGetItsPolytopes) {
+  const ObjectPrior prior = EllipsoidPrior();
   testing::ScratchDir dir;
   SaveObjectPrior(dir / "p.vdb", prior);
   ObjectPose pose;
@@ -112,6 +118,38 @@ TEST(ObjectPlacement, VoxelsInThePriorVolumeGetItsPolytopes) {
     EXPECT_LT((problem.polytopes().pairs[0].normals[k] + r * prior.directions[k]).norm(), 1e-9);
   std::string why;
   EXPECT_TRUE(problem.Check(&why)) << why;
+}
+
+// The memory guard's count for an object prior against what placing it
+// really allocates (the prior as loaded and the problem's polytope storage),
+// for several yaws and scales: never below, at most 1.5 times above.
+TEST(ObjectPlacement, MemoryEstimateBoundsWhatPlacingAllocates) {
+  const ObjectPrior prior = EllipsoidPrior();
+  testing::ScratchDir dir;
+  SaveObjectPrior(dir / "p.vdb", prior);
+  GridSpec spec;
+  spec.voxel_size_m = 0.25;
+  spec.dims = {64, 64, 32};
+  const std::int64_t loaded =
+      4 * static_cast<std::int64_t>(prior.slot.size() + prior.distances.size());
+  for (const double yaw : {0.0, 30.0, 45.0, 100.0})
+    for (const double scale : {1.0, 1.4}) {
+      ObjectPose pose;
+      pose.center_m = {8.1, 7.9, 4.0};
+      pose.yaw_deg = yaw;
+      pose.scale = scale;
+      const ObjectPlacement place = ObjectPlacement::Load(dir / "p.vdb", pose);
+      LabelingProblem problem(3, PriorSet(3, WulffPrior{{WulffShape::Ball(0.5)}}));
+      problem.AddBox({0, 0, 0}, {64, 64, 32});
+      const std::int64_t n = place.AddTo(spec, 2, {0}, &problem);
+      ASSERT_GT(n, 100);
+      const VoxelPolytopes& p = problem.polytopes();
+      const std::int64_t allocated = loaded + 4 * static_cast<std::int64_t>(p.slot.capacity() +
+                                                                            p.distances.capacity());
+      const std::int64_t estimate = EstimateObjectPriorMemory(prior, scale, spec);
+      EXPECT_GE(estimate, allocated) << "yaw " << yaw << " scale " << scale;
+      EXPECT_LE(estimate, 1.5 * static_cast<double>(allocated)) << "yaw " << yaw << " scale " << scale;
+    }
 }
 
 TEST(ObjectPlacement, MissingFileAndBadScaleAreRefused) {
