@@ -3,8 +3,10 @@
 // the thread count). JSON reports are compared after removing what measures
 // the run rather than the result: timings (keys ending in "_s"), start/end
 // clock times ("_utc"), process memory, the output folder's own path, and the
-// "0.06 s (5e6 vox-it/s)" tail of solver reports. (Object priors, .vdb with
-// OpenVDB's random file UUID, are not covered yet.)
+// "0.06 s (5e6 vox-it/s)" tail of solver reports. Every .vdb carries a
+// content-derived UUID (engine/volume/vdb_file_check.h), so it is compared
+// byte for byte too. Not covered: `semrec scores` with a network (needs
+// ../shared) and COLMAP's own SfM.
 #include <cstdint>
 #include <filesystem>
 #include <map>

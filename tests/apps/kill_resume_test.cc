@@ -107,5 +107,74 @@ TEST(KillResume, ResumedRunsEndWithTheLabelsOfAnUninterruptedRun) {
   EXPECT_GT(killed_with_checkpoint, 0);
 }
 
+// The data term is not checkpointed: a run killed inside it computes it
+// again on --resume. Kills at seeded moments inside the data term (the log
+// shows the grid line, printed as the data term starts, but not the data
+// term's end) must still end with the labels of an uninterrupted run and
+// leave no partial output. Larger views than above make the data term long
+// enough (about a second) to aim at.
+TEST(KillResume, KillsDuringTheDataTermResumeToTheSameLabels) {
+  testing::ScratchDir dir;
+  std::string out;
+  ASSERT_EQ(testing::RunCommand(
+                testing::SemrecBinary().string() + " synth --out " + (dir / "town").string() +
+                    " --blocks-x 1 --blocks-y 1 --street-views 12 --orbit-views 12 --aerial-views 2"
+                    " --width 320 --height 240 --voxel-size 0.5",
+                &out),
+            0)
+      << out;
+  auto args_for = [&](const fs::path& run) {
+    return std::vector<std::string>{"--threads", "2", "reconstruct", (dir / "town").string(),
+                                    "--out", run.string(), "--voxel-size", "1.0", "--iterations",
+                                    "40", "--checkpoint-interval", "10", "--no-meshes",
+                                    "--no-slices"};
+  };
+  ASSERT_EQ(Wait(Spawn(args_for(dir / "ref"), dir / "ref.log")), 0) << ReadFileToString(dir / "ref.log");
+  const std::vector<std::int32_t> expected = LoadVolume(dir / "ref" / "labels.vdb").ToDenseLabels();
+  const double dataterm_s =
+      nlohmann::json::parse(ReadFileToString(dir / "ref" / "summary.json"))["timings_s"]["data term"]
+          .get<double>();
+  ASSERT_GT(dataterm_s, 0.0);
+
+  std::mt19937 rng(20261217);
+  int inside = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    const fs::path run = dir / ("run" + std::to_string(trial));
+    const fs::path log = dir / ("kill" + std::to_string(trial) + ".log");
+    const pid_t pid = Spawn(args_for(run), log);
+    // Wait for the grid line (stderr is unbuffered), then kill a seeded
+    // fraction of the data term's duration later.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (ReadFileToString(log).find("] grid ") == std::string::npos &&
+           std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const double delay = std::uniform_real_distribution<double>(0.05, 0.6)(rng) * dataterm_s;
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    ::kill(pid, SIGKILL);
+    const int status = Wait(pid);
+    const std::string text = ReadFileToString(log);
+    // The data term logs "data term: 26/26 done in 1.13 s" when it ends.
+    const size_t at = text.rfind("data term: ");
+    const bool ended = at != std::string::npos &&
+                       text.find(" done in ", at) < text.find('\n', at);
+    if (status == -SIGKILL && !ended) {
+      ++inside;
+      // Killed before the solve: no checkpoint, no labels, and the options
+      // file complete.
+      EXPECT_FALSE(fs::exists(run / "checkpoint.solver")) << "trial " << trial;
+      EXPECT_FALSE(fs::exists(run / "labels.vdb")) << "trial " << trial;
+    }
+    if (fs::exists(run / "options.json")) {
+      EXPECT_TRUE(nlohmann::json::accept(ReadFileToString(run / "options.json"))) << "trial " << trial;
+    }
+    std::vector<std::string> args = args_for(run);
+    args.push_back("--resume");
+    ASSERT_EQ(Wait(Spawn(args, dir / "last.log")), 0) << ReadFileToString(dir / "last.log");
+    EXPECT_EQ(LoadVolume(run / "labels.vdb").ToDenseLabels(), expected) << "trial " << trial;
+  }
+  // The seeded moments must land inside the data term (most of them do).
+  EXPECT_GE(inside, 2);
+}
+
 }  // namespace
 }  // namespace semrec
