@@ -18,7 +18,8 @@ bool EvalOptions::Check(std::string* why) const {
     if (why) *why = std::move(m);
     return false;
   };
-  if (gt.empty()) return fail("gt is empty: name the GT folder or volume");
+  if (gt.empty() && reproj.views.empty())
+    return fail("gt is empty: name the GT folder or volume (it may be left out only with reproj views)");
   if (result.empty()) return fail("result is empty: name the result volume");
   if (!(tau_m >= 0 && std::isfinite(tau_m))) return fail(fmt::format("tau_m = {} must be >= 0", tau_m));
   for (double t : curve_tau_voxels)
@@ -97,6 +98,11 @@ std::string PairName(const VolumeMetrics& volume, const HiddenPairRecall& p) {
 nlohmann::json EvalReport::ToJson() const {
   using json = nlohmann::json;
   json j;
+  if (!has_gt) {
+    j["reproj_miou"] = reproj ? json(reproj->miou) : json(nullptr);
+    j["reproj"] = reproj ? reproj->ToJson() : json(nullptr);
+    return j;
+  }
   j["tau_m"] = tau_m;
   j["gt_voxel_size_m"] = gt_voxel_size_m;
   j["accuracy_m"] = surface.accuracy.median_m;
@@ -133,10 +139,11 @@ nlohmann::json EvalReport::ToJson() const {
   return j;
 }
 
-std::string FormatEvalTable(const EvalReport& r) {
-  std::string s;
-  auto row = [&s](const std::string& k, const std::string& v) { s += fmt::format("{:<22} {}\n", k, v); };
-  auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.4f}", *v) : std::string("n/a"); };
+namespace {
+
+// The rows of the volume and surface metrics (everything but reproj).
+template <typename Row, typename Opt>
+void FormatVolumeRows(const EvalReport& r, Row& row, Opt& opt) {
   row("tau_m", fmt::format("{:.4f}", r.tau_m));
   row("accuracy_m", fmt::format("median {:.4f}  mean {:.4f}  p90 {:.4f}", r.surface.accuracy.median_m,
                                 r.surface.accuracy.mean_m, r.surface.accuracy.p90_m));
@@ -153,6 +160,15 @@ std::string FormatEvalTable(const EvalReport& r) {
   for (const auto& p : r.hidden.per_pair)
     row("  " + PairName(r.volume, p), fmt::format("{:.4f} ({} samples)", p.recall, p.hidden));
   row("  geometric", opt(r.hidden.geometric));
+}
+
+}  // namespace
+
+std::string FormatEvalTable(const EvalReport& r) {
+  std::string s;
+  auto row = [&s](const std::string& k, const std::string& v) { s += fmt::format("{:<22} {}\n", k, v); };
+  auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.4f}", *v) : std::string("n/a"); };
+  if (r.has_gt) FormatVolumeRows(r, row, opt);
   if (r.reproj) {
     row("reproj_miou", fmt::format("{:.4f} ({} views, {} pixels, pixel accuracy {:.4f})", r.reproj->miou,
                                    r.reproj->num_views, r.reproj->num_pixels, r.reproj->pixel_accuracy));
@@ -165,6 +181,13 @@ std::string FormatEvalTable(const EvalReport& r) {
 EvalReport RunEval(const EvalOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw ValueError("eval options: " + why);
+  if (options.gt.empty()) {
+    EvalReport report;
+    report.has_gt = false;
+    report.reproj = EvaluateReprojection(LoadVolume(options.result), options.reproj);
+    if (!options.json_out.empty()) WriteTextFileAtomically(options.json_out, report.ToJson().dump(2) + "\n");
+    return report;
+  }
   const bool folder = fs::is_directory(options.gt);
   const fs::path gt_volume_path = folder ? options.gt / "gt_labels.vdb" : options.gt;
   const LabeledVolume gt = LoadVolume(gt_volume_path);

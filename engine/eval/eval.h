@@ -22,6 +22,8 @@ namespace semrec {
 
 struct EvalOptions {
   // GT: a synthetic dataset folder (gt_labels.vdb + gt_samples.ply) or a .vdb.
+  // May be empty when reproj.views is set: real photos have label images but
+  // no 3D ground truth, and only reproj_miou is computed.
   std::filesystem::path gt;
   // The result volume (.vdb).
   std::filesystem::path result;
@@ -37,6 +39,9 @@ struct EvalOptions {
 };
 
 struct EvalReport {
+  // False when no GT volume was given: only `reproj` holds results, and the
+  // JSON and the table leave the volume and surface metrics out.
+  bool has_gt = true;
   double tau_m = 0;
   double gt_voxel_size_m = 0;
   SurfaceMetrics surface;            // curves over curve thresholds (tau_m included)

@@ -6,10 +6,13 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
 #include "engine/dataset/load_dataset.h"
 #include "engine/dataset/semrec_dataset.h"
+#include "engine/eval/eval.h"
 #include "engine/eval/reproj.h"
 #include "engine/image/label_png_io.h"
 #include "engine/synth/synth.h"
@@ -150,6 +153,41 @@ TEST(ReprojEval, GtVolumeIntoItsOwnViewsIsNearlyPerfect) {
   // Every other view.
   ro.view_stride = 2;
   EXPECT_EQ(EvaluateReprojection(gt, ro).num_views, 3);
+}
+
+// Photos have label images but no 3D ground truth: without --gt, eval
+// computes reproj_miou alone, the same as with a GT volume, and reports
+// nothing else. Without --gt and without views it refuses.
+TEST(ReprojEval, WithoutGtOnlyTheReprojectionIsReported) {
+  testing::ScratchDir dir;
+  SynthOptions o = SmallTown(dir / "d");
+  o.voxel_size_m = 0.25;
+  RunSynth(o);
+  EvalOptions with_gt;
+  with_gt.gt = o.out_dir;
+  with_gt.result = o.out_dir / "gt_labels.vdb";
+  with_gt.reproj.views = o.out_dir;
+  const EvalReport a = RunEval(with_gt);
+  EvalOptions views_only = with_gt;
+  views_only.gt.clear();
+  views_only.json_out = dir / "eval.json";
+  const EvalReport b = RunEval(views_only);
+  ASSERT_TRUE(a.reproj && b.reproj);
+  EXPECT_FALSE(b.has_gt);
+  EXPECT_EQ(b.reproj->confusion, a.reproj->confusion);
+  EXPECT_DOUBLE_EQ(b.reproj->miou, a.reproj->miou);
+  const nlohmann::json j = nlohmann::json::parse(ReadFileToString(dir / "eval.json"));
+  EXPECT_DOUBLE_EQ(j.at("reproj_miou").get<double>(), a.reproj->miou);
+  EXPECT_FALSE(j.contains("f_score"));
+  EXPECT_FALSE(j.contains("miou"));
+  const std::string table = FormatEvalTable(b);
+  EXPECT_NE(table.find("reproj_miou"), std::string::npos) << table;
+  EXPECT_EQ(table.find("f_score"), std::string::npos) << table;
+
+  views_only.reproj.views.clear();
+  std::string why;
+  EXPECT_FALSE(views_only.Check(&why));
+  EXPECT_NE(why.find("gt is empty"), std::string::npos) << why;
 }
 
 // With cars and poles the deficit is still boundary pixels only.
