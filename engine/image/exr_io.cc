@@ -3,6 +3,7 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <mutex>
 #include <set>
 #include <string>
 #include <vector>
@@ -52,7 +53,26 @@ std::vector<std::string> ChannelOrder(const Imf::Header& header,
   return order;
 }
 
+// OpenEXR sizes its line-offset and tile tables from the header while opening
+// a file, before semrec can look at the data window. OpenEXR 3.1 survives the
+// damaged headers tried (a 2^28-line window fails at the offset table's first
+// short read), but with a limit set its own header check refuses them before
+// it allocates anything, with a message that names the size. The limits are
+// the side limit every image reader applies (image_checks.h) and
+// 4096 px a tile side (tiles are 32-256 px in practice; a 2^20 px tile
+// buffer would be the same trap).
+void LimitOpenExrSizes() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    constexpr int kSide = static_cast<int>(image_detail::kMaxSidePx);
+    constexpr int kTileSide = 4096;
+    Imf::Header::setMaxImageSize(kSide, kSide);
+    Imf::Header::setMaxTileSize(kTileSide, kTileSide);
+  });
+}
+
 FloatImage ReadExrUnchecked(const fs::path& path) {
+  LimitOpenExrSizes();
   Imf::InputFile file(path.c_str());
   const Imf::Header& header = file.header();
   const Imath::Box2i dw = header.dataWindow();

@@ -1,6 +1,8 @@
 #include "engine/image/exr_io.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include <OpenEXR/ImfChannelList.h>
@@ -194,6 +196,31 @@ TEST(ExrIo, TruncatedFileIsFormatError) {
   for (size_t keep : {bytes.size() / 2, bytes.size() - 10, size_t{40}}) {
     WriteBytes(dir / "cut.exr", bytes.substr(0, keep));
     ExpectThrows<FormatError>([&] { ReadExr(dir / "cut.exr"); }, {"cut.exr"});
+  }
+}
+
+// A damaged header whose data window spans 2^28 lines or columns: OpenEXR
+// sizes its tables from it while opening, before semrec's size check can
+// run. It is refused by OpenEXR's header check under semrec's limit, with a
+// message naming the limit (without it: "Early end of file" or "maximum
+// bytes per scanline exceeds maximum permissible size").
+TEST(ExrIo, HugeDataWindowInTheHeaderIsRefusedBeforeAllocating) {
+  ScratchDir dir;
+  WriteExr(dir / "small.exr", RandomImage(8, 8, {"Z"}, 0.0f, 1.0f),
+           {.compression = ExrCompression::kNone});
+  const std::string bytes = FileBytes(dir / "small.exr");
+  const std::string key("dataWindow\0box2i\0", 17);
+  const size_t at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos);
+  // Attribute value after the name, the type and the int32 size: xmin, ymin, xmax, ymax.
+  for (const size_t field : {size_t{2}, size_t{3}}) {
+    std::string damaged = bytes;
+    // 2^28: inside OpenEXR's own validity bound (< 2^30), far above semrec's 2^20.
+    const std::int32_t huge = std::int32_t{1} << 28;
+    std::memcpy(&damaged[at + key.size() + 4 + 4 * field], &huge, sizeof huge);
+    WriteBytes(dir / "huge.exr", damaged);
+    ExpectThrows<FormatError>([&] { ReadExr(dir / "huge.exr"); },
+                              {"huge.exr", "exceeds the maximum"});
   }
 }
 
