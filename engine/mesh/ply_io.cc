@@ -266,7 +266,7 @@ TriMesh ReadPly(const std::filesystem::path& path) {
   const Header header = ParseHeader(path, data);
   Body body(path, data, header.body_start, header.format);
   TriMesh mesh;
-  bool have_vertices = false;
+  bool have_vertices = false, have_faces = false;
   for (const Element& e : header.elements) {
     // Each record takes at least one byte (binary) or two characters (ascii):
     // reject absurd counts before allocating for them.
@@ -282,6 +282,11 @@ TriMesh ReadPly(const std::filesystem::path& path) {
     const int iother = e.Find("other_label");
     int iindices = e.Find("vertex_indices");
     if (iindices < 0) iindices = e.Find("vertex_index");
+    // A second vertex or face element would be read with its own properties
+    // into arrays sized for the first (a fuzzer found colours indexed at -1).
+    if ((is_vertex && have_vertices) || (is_face && have_faces))
+      throw FormatError(path, fmt::format("PLY declares a second '{}' element; one is supported", e.name));
+    have_faces = have_faces || is_face;
     if (is_vertex) {
       if (ix < 0 || iy < 0 || iz < 0) throw FormatError(path, "PLY vertex element lacks x, y or z");
       have_vertices = true;
