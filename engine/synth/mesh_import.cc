@@ -1,5 +1,6 @@
 #include "engine/synth/mesh_import.h"
 
+#include <cctype>
 #include <cmath>
 
 #include <assimp/Importer.hpp>
@@ -9,6 +10,7 @@
 
 #include "engine/camera/up_axis.h"
 #include "engine/core/errors.h"
+#include "engine/mesh/ply_io.h"
 #include "engine/synth/town.h"
 
 namespace semrec {
@@ -31,6 +33,12 @@ Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
   std::string why;
   if (!options.Check(&why)) throw ValueError(why);
   if (!std::filesystem::exists(path)) throw IoError(path, "mesh file does not exist");
+  // Assimp's PLY loader reads past the end of a binary file whose header is
+  // cut (a SEGV found by fuzzing): semrec's own reader checks header and body
+  // first, so Assimp only sees PLY files that one accepts.
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".ply") (void)ReadPly(path);
   Assimp::Importer importer;
   // Read and validate first, post-process second: loaders (OFF) can leave a
   // face index past the vertices or a wrong mPrimitiveTypes, and Assimp's
