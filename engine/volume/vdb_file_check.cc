@@ -30,16 +30,19 @@ class Reader {
     if (!in_) throw IoError(path, "cannot open for reading");
     in_.seekg(0, std::ios::end);
     size_ = static_cast<std::int64_t>(in_.tellg());
+    end_ = size_;
     in_.seekg(0);
   }
   std::int64_t size() const { return size_; }
   std::int64_t pos() { return static_cast<std::int64_t>(in_.tellg()); }
 
+  // Reads may not pass `end` (the file's end unless a grid's header is
+  // being walked: then its block position).
+  void set_end(std::int64_t end) { end_ = end; }
+
   void Read(void* out, std::int64_t n, const char* what) {
+    Require(n, what);
     const std::int64_t at = pos();
-    if (at < 0 || n < 0 || at + n > size_)
-      throw FormatError(path_, fmt::format("truncated VDB file: {} ({} bytes) at offset {} runs "
-                                           "past the end ({} bytes)", what, n, at, size_));
     in_.read(static_cast<char*>(out), n);
     if (!in_) throw IoError(path_, fmt::format("read failed at offset {}", at));
   }
@@ -50,19 +53,26 @@ class Reader {
     return v;
   }
   void Skip(std::int64_t n, const char* what) {
-    const std::int64_t at = pos();
-    if (n < 0 || at + n > size_)
-      throw FormatError(path_, fmt::format("truncated VDB file: {} ({} bytes) at offset {} runs "
-                                           "past the end ({} bytes)", what, n, at, size_));
-    in_.seekg(at + n);
+    Require(n, what);
+    in_.seekg(pos() + n);
   }
+  // Checked before allocating: OpenVDB allocates (and fills) a string of the
+  // size it reads before reading it.
   std::string String(const char* what) {
     const auto n = Value<std::uint32_t>(what);
     if (n > kMaxStringBytes)
       throw FormatError(path_, fmt::format("corrupt VDB file: {} claims {} bytes", what, n));
+    Require(n, what);
     std::string s(n, '\0');
     Read(s.data(), n, what);
     return s;
+  }
+  void Require(std::int64_t n, const char* what) {
+    const std::int64_t at = pos();
+    if (at < 0 || n < 0 || at + n > end_)
+      throw FormatError(path_, fmt::format("truncated or corrupt VDB file: {} ({} bytes) at offset "
+                                           "{} runs past {} ({} bytes)", what, n, at,
+                                           end_ == size_ ? "the end" : "its grid's header", end_));
   }
   void Seek(std::int64_t at, const char* what) {
     if (at < 0 || at > size_)
@@ -75,7 +85,29 @@ class Reader {
   std::filesystem::path path_;
   std::ifstream in_;
   std::int64_t size_ = 0;
+  std::int64_t end_ = 0;
 };
+
+// A grid's own header, from its position to its block position: compression
+// flags, metadata (count, then name, type and size-prefixed value each) and
+// the transform's type name — every size OpenVDB allocates by before the
+// tree (Archive::readGrid).
+void CheckGridHeader(Reader& r, const std::filesystem::path& path, const std::string& name,
+                     std::int64_t grid_pos, std::int64_t block_pos) {
+  r.Seek(grid_pos, "grid position");
+  r.set_end(block_pos);
+  r.Value<std::uint32_t>("grid compression flags");
+  const auto num_meta = r.Value<std::int32_t>("grid metadata count");
+  if (num_meta < 0 || num_meta > (1 << 20))
+    throw FormatError(path, fmt::format("corrupt VDB file: grid '{}' metadata count {}", name, num_meta));
+  for (std::int32_t i = 0; i < num_meta; ++i) {
+    r.String("grid metadata name");
+    r.String("grid metadata type");
+    r.Skip(r.Value<std::uint32_t>("grid metadata size"), "grid metadata value");
+  }
+  r.String("grid transform type");
+  r.set_end(r.size());
+}
 
 }  // namespace
 
@@ -117,6 +149,7 @@ void CheckVdbFileStructure(const std::filesystem::path& path) {
       throw FormatError(path, fmt::format("truncated or corrupt VDB file: grid '{}' spans bytes "
                                           "[{}, {}) of a {}-byte file", name, grid_pos, end,
                                           r.size()));
+    CheckGridHeader(r, path, name, grid_pos, block_pos);
     r.Seek(end, "grid end");
   }
   if (end != r.size())

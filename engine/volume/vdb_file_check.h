@@ -1,9 +1,12 @@
 // Structural check of a .vdb file before OpenVDB parses it. OpenVDB trusts
 // the sizes it reads: a truncated file can make it allocate gigabytes or spin
 // for minutes, and a file cut inside its last grid can load without error.
-// This walks the header, the file metadata and the grid descriptors with
-// bounds-checked reads and requires every grid to end inside the file and the
-// last one to end exactly at its end.
+// This walks the header, the file metadata, the grid descriptors and each
+// grid's own header (compression, metadata, transform type, up to its block
+// position) with bounds-checked reads — OpenVDB allocates every string and
+// metadata value at the size it reads (a fuzzed file asked for 2 x 1.7 GB) —
+// and requires every grid to end inside the file and the last one to end
+// exactly at its end.
 //
 //   CheckVdbFileStructure(path);   // throws FormatError naming path
 //   StampContentUuid(tmp);          // after writing: content-derived file UUID

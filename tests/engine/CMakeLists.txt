@@ -11,3 +11,7 @@ foreach(dir ${_areas})
     endif()
   endif()
 endforeach()
+
+# Inputs the fuzz harnesses found, committed as they were (tests/fuzz/regressions/).
+target_compile_definitions(engine_volume_test PRIVATE
+  SEMREC_FUZZ_REGRESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")

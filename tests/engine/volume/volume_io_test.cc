@@ -212,5 +212,16 @@ TEST(VolumeIo, LabelSetMismatch) {
   ExpectFormatError(d, [&] { LoadVolume(d); }, "occupancy");
 }
 
+// fuzz_vdb (tests/fuzz/regressions/): a grid's metadata name claims 1.7 GB.
+// OpenVDB's MetaMap::readMeta allocated and filled two such strings (3.4 GB)
+// before finding the file short; the structure check now walks each grid's
+// header and refuses the file before OpenVDB reads it.
+TEST(VolumeIo, FuzzedGridMetadataSizeIsRefusedBeforeOpenVdbAllocates) {
+  const fs::path input =
+      fs::path(SEMREC_FUZZ_REGRESSIONS_DIR) / "vdb-grid-metadata-string-1.7GB.vdb";
+  ASSERT_TRUE(fs::exists(input)) << input;
+  ExpectFormatError(input, [&] { LoadVolume(input); }, "grid metadata");
+}
+
 }  // namespace
 }  // namespace semrec
