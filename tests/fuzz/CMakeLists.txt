@@ -30,6 +30,10 @@ semrec_add_fuzzer(json_config SOURCES ${PROJECT_SOURCE_DIR}/apps/json_config.cc 
 semrec_add_fuzzer(vdb)
 semrec_add_fuzzer(label_png)
 semrec_add_fuzzer(label_set)
+semrec_add_fuzzer(strecha)
+semrec_add_fuzzer(middlebury)
+semrec_add_fuzzer(object_prior DEPS semrec::priors)
+semrec_add_fuzzer(model_description DEPS semrec::mvs)
 
 # Writes the seed corpora with semrec's own writers (run by scripts/fuzz --seeds).
 add_executable(fuzz_make_corpus make_corpus.cc)
