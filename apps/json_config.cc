@@ -126,7 +126,7 @@ std::vector<CLI::ConfigItem> JsonConfig::from_config(std::istream& input) const 
   }
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers too large
     throw CLI::ConversionError(std::string("config is not valid JSON: ") + e.what());
   }
   if (!root.is_object()) throw CLI::ConversionError("config JSON must be an object");

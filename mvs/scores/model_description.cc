@@ -152,7 +152,7 @@ ModelDescription ReadModelDescription(const fs::path& path) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers too large
     throw FormatError(path, fmt::format("not valid JSON: {}", e.what()));
   }
   const Reader r(path);

@@ -197,6 +197,17 @@ TEST(BadInput, MissingInputsFailNamingThePath) {
 // Regression (found next to the json_config fuzzer, whose length limit stops
 // short of it): nesting 200 000 levels deep overflowed the stack of the
 // config reader's recursive walk (SIGSEGV); now a CLI error.
+// A number too large for a double (nlohmann's out_of_range, not parse_error)
+// in a config is a one-line error naming the problem.
+TEST(BadInput, ConfigNumberTooLargeIsAnError) {
+  testing::ScratchDir dir;
+  testing::WriteBytes(dir / "huge.json", "{\"threads\": 1E99999}");
+  const Result r = RunWithFileSizeLimit({"--config", (dir / "huge.json").string(), "info", "x"},
+                                        RLIM_INFINITY);
+  EXPECT_GT(r.status, 0) << r.output;  // an exit code, not a signal
+  EXPECT_NE(r.output.find("not valid JSON"), std::string::npos) << r.output;
+}
+
 TEST(BadInput, DeeplyNestedConfigIsAnErrorNotACrash) {
   testing::ScratchDir dir;
   const int n = 200000;

@@ -95,6 +95,9 @@ TEST(ModelDescription, BadFilesNameFileKeyAndValue) {
     return dir / name;
   };
   ExpectFormatError(write("notjson.json", "{\"semrec_model_version\": 1,"), {"JSON"});
+  // fuzz_model_description: a number too large for a double is nlohmann's
+  // out_of_range, not parse_error; it escaped as an untyped exception.
+  ExpectFormatError(write("huge.json", "{\"semrec_model_version\": 111111111E1111}"), {"JSON", "overflow"});
   ExpectFormatError(write("missing.json", R"({"semrec_model_version": 1, "network": "a.onnx", )" +
                                               good_input + R"(, "output": "logits"})"),
                     {"classes", "missing"});
