@@ -1,6 +1,8 @@
 #include "engine/image/exr_io.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <mutex>
@@ -71,8 +73,53 @@ void LimitOpenExrSizes() {
   });
 }
 
+// Walks the header(s) before OpenEXR does: magic, version, then attributes
+// (name, type, int32 size, value) up to an empty name, one header per part
+// for multi-part files. OpenEXR allocates and clears an attribute of unknown
+// type at the size it reads (a fuzzed file asked for 2 GB: a 10 s timeout
+// under ASan); here every size must fit in what is left of the file.
+void CheckExrHeaders(const fs::path& path) {
+  const std::string bytes = ReadFileToString(path);
+  const size_t n = bytes.size();
+  auto u32 = [&](size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  if (n < 8 || u32(0) != 20000630u) throw FormatError(path, "not an OpenEXR file (bad magic number)");
+  const bool multipart = (u32(4) & 0x1000u) != 0;
+  size_t at = 8;
+  auto c_string = [&](const char* what) {
+    const size_t end = bytes.find('\0', at);
+    if (end == std::string::npos || end - at > 255)
+      throw FormatError(path, fmt::format("corrupt OpenEXR header: {} at byte {} is not a short "
+                                          "null-terminated string", what, at));
+    const size_t length = end - at;
+    at = end + 1;
+    return length;
+  };
+  for (int part = 0;; ++part) {
+    int attributes = 0;
+    while (c_string("attribute name") > 0) {
+      c_string("attribute type");
+      if (at + 4 > n) throw FormatError(path, fmt::format("truncated OpenEXR header at byte {}", at));
+      const auto size = static_cast<std::int32_t>(u32(at));
+      at += 4;
+      if (size < 0 || static_cast<size_t>(size) > n - at)
+        throw FormatError(path, fmt::format("corrupt OpenEXR header: an attribute at byte {} claims "
+                                            "{} bytes, the file has {} left", at - 4, size, n - at));
+      at += static_cast<size_t>(size);
+      ++attributes;
+    }
+    // A multi-part file ends its list of headers with an empty one.
+    if (!multipart || attributes == 0 || part > (1 << 16)) break;
+    if (at >= n) throw FormatError(path, "truncated OpenEXR file: headers run to the end");
+  }
+}
+
 FloatImage ReadExrUnchecked(const fs::path& path) {
   LimitOpenExrSizes();
+  CheckExrHeaders(path);
   Imf::InputFile file(path.c_str());
   const Imf::Header& header = file.header();
   const Imath::Box2i dw = header.dataWindow();

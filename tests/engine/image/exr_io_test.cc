@@ -224,6 +224,22 @@ TEST(ExrIo, HugeDataWindowInTheHeaderIsRefusedBeforeAllocating) {
   }
 }
 
+// fuzz_exr (a 10 s timeout under ASan): an attribute of unknown type whose
+// size field claims ~2 GB in a 116-byte file; OpenEXR allocated and cleared
+// that much before reading it. The header walk refuses it first.
+TEST(ExrIo, AttributeSizeBeyondTheFileIsRefusedBeforeOpenExrAllocates) {
+  ScratchDir dir;
+  static const char kBytes[] =
+      "\x76\x2f\x31\x01\x02\x00\x00\x00\x63\x68\x61\x6e\x6e\x65\x6c\x25\x73\x00\x63\x68\x6c\x69"
+      "\x73\x74\x00\x13\x00\x00\x00\x5a\x00\x02\x00\x00\x00\x00\x00\x00\x00\x01\x00\x00\x00\x01"
+      "\x00\x00\x00\x00\x63\x01\x00\x00\x40\x65\x73\x73\x69\x6f\x6e\x00\x63\x6f\x6d\x70\x72\x65"
+      "\x73\x73\x69\x6f\x6e\x00\x01\x00\x00\x00\x43\x01\x00\x00\x00\x00\x00\x00\x00\xf7\xff\x01"
+      "\xed\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x3f\x00\x00\x80\x3f\x00\x00\xc0\x3f\x00\x00"
+      "\x00\x40\x00\x00\x00\x00";
+  WriteBytes(dir / "attr.exr", std::string(kBytes, sizeof(kBytes) - 1));
+  ExpectThrows<FormatError>([&] { ReadExr(dir / "attr.exr"); }, {"attr.exr", "claims"});
+}
+
 TEST(ExrIo, WriterRejectsBadImages) {
   ScratchDir dir;
   const auto path = dir / "bad.exr";
