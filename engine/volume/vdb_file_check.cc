@@ -136,7 +136,10 @@ void CheckVdbFileStructure(const std::filesystem::path& path) {
   const auto num_grids = r.Value<std::int32_t>("grid count");
   if (num_grids < 0 || num_grids > (1 << 20))
     throw FormatError(path, fmt::format("corrupt VDB file: grid count {}", num_grids));
-  if (!has_offsets) return;
+  // Without offsets OpenVDB reads the grids in sequence and nothing bounds
+  // them; io::File (every semrec writer) always writes offsets.
+  if (!has_offsets)
+    throw FormatError(path, "VDB file without grid offsets (not written by OpenVDB's io::File)");
   std::int64_t end = r.pos();
   for (std::int32_t g = 0; g < num_grids; ++g) {
     const std::string name = r.String("grid name");
