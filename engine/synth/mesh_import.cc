@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -9,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "engine/camera/up_axis.h"
+#include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
 #include "engine/mesh/ply_io.h"
 #include "engine/synth/town.h"
@@ -28,6 +31,26 @@ bool MeshSceneOptions::Check(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// Assimp's OFF loader allocates for the vertex and face counts of the header
+// before reading them (a fuzzed 219-byte file asked for 38 GB). Every vertex
+// and face takes at least one byte, so neither count may exceed the file size.
+void CheckOffCounts(const std::filesystem::path& path) {
+  std::istringstream in(ReadFileToString(path));
+  std::string magic;
+  in >> magic;
+  if (magic != "OFF") return;  // COFF, NOFF, ...: left to Assimp
+  long long vertices = -1, faces = -1;
+  if (!(in >> vertices >> faces)) return;
+  const auto size = static_cast<long long>(std::filesystem::file_size(path));
+  if (vertices < 0 || faces < 0 || vertices > size || faces > size)
+    throw FormatError(path, fmt::format("OFF header declares {} vertices and {} faces; the file has "
+                                        "{} bytes", vertices, faces, size));
+}
+
+}  // namespace
+
 Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
                     const MeshSceneOptions& options) {
   std::string why;
@@ -39,6 +62,7 @@ Scene MakeMeshScene(const std::filesystem::path& path, const std::string& label,
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".ply") (void)ReadPly(path);
+  if (ext == ".off") CheckOffCounts(path);
   Assimp::Importer importer;
   // Read and validate first, post-process second: loaders (OFF) can leave a
   // face index past the vertices or a wrong mPrimitiveTypes, and Assimp's

@@ -32,6 +32,15 @@ TEST(FuzzRegression, OffFaceIndexPastTheVerticesIsAnError) {
   ExpectErrorNaming(path, [&] { MakeMeshScene(path, "building", {.scale_to_m = 10.0}); });
 }
 
+// fuzz_mesh_import: an OFF header whose counts made Assimp allocate 38 GB
+// before reading a 219-byte file (an abort under ASan, bad_alloc otherwise).
+TEST(FuzzRegression, OffCountsBeyondTheFileAreAnError) {
+  testing::ScratchDir dir;
+  const auto path = dir / "huge.off";
+  testing::WriteBytes(path, "OFF\n4 4222222222222\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
+  ExpectErrorNaming(path, [&] { MakeMeshScene(path, "building", {.scale_to_m = 10.0}); });
+}
+
 // fuzz_mesh_import: a binary PLY whose header is cut inside a property line
 // (no end_header); Assimp's PLY loader read past the end of the file (SEGV).
 TEST(FuzzRegression, PlyWithACutHeaderIsAnErrorNotASegfault) {
