@@ -88,6 +88,23 @@ class Reader {
   std::int64_t end_ = 0;
 };
 
+// A MetaMap as OpenVDB writes it (the file's and each grid's): count, then
+// name, type name and size-prefixed value each. `kind` ("file", "grid")
+// starts every message; `whose` names the owner in the count's.
+void CheckMetaMap(Reader& r, const std::filesystem::path& path, const std::string& kind,
+                  const std::string& whose) {
+  const auto num_meta = r.Value<std::int32_t>((kind + " metadata count").c_str());
+  if (num_meta < 0 || num_meta > (1 << 20))
+    throw FormatError(path, fmt::format("corrupt VDB file: {} metadata count {}", whose, num_meta));
+  const std::string name = kind + " metadata name", type = kind + " metadata type",
+                    size = kind + " metadata size", value = kind + " metadata value";
+  for (std::int32_t i = 0; i < num_meta; ++i) {
+    r.String(name.c_str());
+    r.String(type.c_str());
+    r.Skip(r.Value<std::uint32_t>(size.c_str()), value.c_str());
+  }
+}
+
 // A grid's own header, from its position to its block position: compression
 // flags, metadata (count, then name, type and size-prefixed value each) and
 // the transform's type name — every size OpenVDB allocates by before the
@@ -97,14 +114,7 @@ void CheckGridHeader(Reader& r, const std::filesystem::path& path, const std::st
   r.Seek(grid_pos, "grid position");
   r.set_end(block_pos);
   r.Value<std::uint32_t>("grid compression flags");
-  const auto num_meta = r.Value<std::int32_t>("grid metadata count");
-  if (num_meta < 0 || num_meta > (1 << 20))
-    throw FormatError(path, fmt::format("corrupt VDB file: grid '{}' metadata count {}", name, num_meta));
-  for (std::int32_t i = 0; i < num_meta; ++i) {
-    r.String("grid metadata name");
-    r.String("grid metadata type");
-    r.Skip(r.Value<std::uint32_t>("grid metadata size"), "grid metadata value");
-  }
+  CheckMetaMap(r, path, "grid", fmt::format("grid '{}'", name));
   r.String("grid transform type");
   r.set_end(r.size());
 }
@@ -124,15 +134,7 @@ void CheckVdbFileStructure(const std::filesystem::path& path) {
   r.Value<std::uint32_t>("library minor version");
   const char has_offsets = r.Value<char>("grid offsets flag");
   r.Skip(36, "uuid");
-  // File metadata: count, then (name, type name, size-prefixed value) each.
-  const auto num_meta = r.Value<std::int32_t>("metadata count");
-  if (num_meta < 0 || num_meta > (1 << 20))
-    throw FormatError(path, fmt::format("corrupt VDB file: metadata count {}", num_meta));
-  for (std::int32_t i = 0; i < num_meta; ++i) {
-    r.String("metadata name");
-    r.String("metadata type");
-    r.Skip(r.Value<std::uint32_t>("metadata size"), "metadata value");
-  }
+  CheckMetaMap(r, path, "file", "file");
   const auto num_grids = r.Value<std::int32_t>("grid count");
   if (num_grids < 0 || num_grids > (1 << 20))
     throw FormatError(path, fmt::format("corrupt VDB file: grid count {}", num_grids));

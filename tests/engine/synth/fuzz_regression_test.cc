@@ -25,27 +25,28 @@ void ExpectErrorNaming(const std::filesystem::path& path, F read) {
 // fuzz_mesh_import: an OFF file whose vertex lines were cut, so that face
 // lines are read as vertices and a face indexes past them. Assimp's
 // Triangulate step hit an ai_assert and aborted the process.
-TEST(FuzzRegression, OffFaceIndexPastTheVerticesIsAnError) {
+// Writes `bytes` to a file called `name` and requires MakeMeshScene to fail
+// with an error naming it.
+void ExpectMeshImportRefused(const std::string& name, const std::string& bytes) {
   testing::ScratchDir dir;
-  const auto path = dir / "cut.off";
-  testing::WriteBytes(path, "OFF\n4 4 0\n0 00 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 4\n");
+  const auto path = dir / name;
+  testing::WriteBytes(path, bytes);
   ExpectErrorNaming(path, [&] { MakeMeshScene(path, "building", {.scale_to_m = 10.0}); });
+}
+
+TEST(FuzzRegression, OffFaceIndexPastTheVerticesIsAnError) {
+  ExpectMeshImportRefused("cut.off", "OFF\n4 4 0\n0 00 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 4\n");
 }
 
 // fuzz_mesh_import: an OFF header whose counts made Assimp allocate 38 GB
 // before reading a 219-byte file (an abort under ASan, bad_alloc otherwise).
 TEST(FuzzRegression, OffCountsBeyondTheFileAreAnError) {
-  testing::ScratchDir dir;
-  const auto path = dir / "huge.off";
-  testing::WriteBytes(path, "OFF\n4 4222222222222\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
-  ExpectErrorNaming(path, [&] { MakeMeshScene(path, "building", {.scale_to_m = 10.0}); });
+  ExpectMeshImportRefused("huge.off", "OFF\n4 4222222222222\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
 }
 
 // fuzz_mesh_import: a binary PLY whose header is cut inside a property line
 // (no end_header); Assimp's PLY loader read past the end of the file (SEGV).
 TEST(FuzzRegression, PlyWithACutHeaderIsAnErrorNotASegfault) {
-  testing::ScratchDir dir;
-  const auto path = dir / "cut_header.ply";
   static const char kBytes[] =
       "\x70\x6c\x79\x0a\x66\x6f\x72\x6d\x61\x74\x20\x62\x69\x6e\x61\x72\x79\x5f\x6c\x69\x74\x74"
       "\x6c\x65\x5f\x65\x6e\x64\x69\x61\x6e\x20\x31\x2e\x30\x0a\x63\x6f\x6d\x6d\x65\x6e\x74\x20"
@@ -57,8 +58,7 @@ TEST(FuzzRegression, PlyWithACutHeaderIsAnErrorNotASegfault) {
       "\x00\x00\xf0\x3f\x03\x00\x00\x00\x00\x02\x00\x00\x00\x01\x00\x00\x02\x00\x03\x00\x00\x00"
       "\x00\x01\x00\x00\x00\x03\x00\x00\x00\x02\x00\x03\x00\x00\x00\x00\x00\x03\x00\x00\x00\x02"
       "\x00\x00\x00\x01\x00\x03\x01\x00\x00\x00\x02\x00\x00\x00\x03\x00\x00\x00\x02\x01";
-  testing::WriteBytes(path, std::string(kBytes, sizeof(kBytes) - 1));
-  ExpectErrorNaming(path, [&] { MakeMeshScene(path, "building", {.scale_to_m = 10.0}); });
+  ExpectMeshImportRefused("cut_header.ply", std::string(kBytes, sizeof(kBytes) - 1));
 }
 
 // fuzz_mesh_import: a binary PLY whose faces left Assimp's mPrimitiveTypes
