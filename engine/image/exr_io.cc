@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <exception>
 #include <fstream>
 #include <mutex>
@@ -79,41 +78,42 @@ void LimitOpenExrSizes() {
 // type at the size it reads (a fuzzed file asked for 2 GB: a 10 s timeout
 // under ASan); here every size must fit in what is left of the file.
 void CheckExrHeaders(const fs::path& path) {
-  const std::string bytes = ReadFileToString(path);
-  const size_t n = bytes.size();
-  auto u32 = [&](size_t at) {
+  // Reads only the headers (values are skipped), not the pixels OpenEXR reads next.
+  std::ifstream in(path, std::ios::binary);
+  const auto n = static_cast<std::int64_t>(fs::file_size(path));
+  auto u32 = [&](const char* what) {
     std::uint32_t v = 0;
-    std::memcpy(&v, bytes.data() + at, 4);
+    if (!in.read(reinterpret_cast<char*>(&v), 4))
+      throw FormatError(path, fmt::format("truncated OpenEXR header: {}", what));
     return v;
   };
-  if (n < 8 || u32(0) != 20000630u) throw FormatError(path, "not an OpenEXR file (bad magic number)");
-  const bool multipart = (u32(4) & 0x1000u) != 0;
-  size_t at = 8;
+  if (n < 8 || u32("magic number") != 20000630u)
+    throw FormatError(path, "not an OpenEXR file (bad magic number)");
+  const bool multipart = (u32("version") & 0x1000u) != 0;
   auto c_string = [&](const char* what) {
-    const size_t end = bytes.find('\0', at);
-    if (end == std::string::npos || end - at > 255)
+    const std::int64_t at = in.tellg();
+    std::string text;
+    if (!std::getline(in, text, '\0') || in.eof() || text.size() > 255)
       throw FormatError(path, fmt::format("corrupt OpenEXR header: {} at byte {} is not a short "
                                           "null-terminated string", what, at));
-    const size_t length = end - at;
-    at = end + 1;
-    return length;
+    return text.size();
   };
   for (int part = 0;; ++part) {
     int attributes = 0;
     while (c_string("attribute name") > 0) {
       c_string("attribute type");
-      if (at + 4 > n) throw FormatError(path, fmt::format("truncated OpenEXR header at byte {}", at));
-      const auto size = static_cast<std::int32_t>(u32(at));
-      at += 4;
-      if (size < 0 || static_cast<size_t>(size) > n - at)
+      const auto size = static_cast<std::int32_t>(u32("attribute size"));
+      const std::int64_t at = in.tellg();
+      if (size < 0 || size > n - at)
         throw FormatError(path, fmt::format("corrupt OpenEXR header: an attribute at byte {} claims "
                                             "{} bytes, the file has {} left", at - 4, size, n - at));
-      at += static_cast<size_t>(size);
+      in.seekg(size, std::ios::cur);
       ++attributes;
     }
     // A multi-part file ends its list of headers with an empty one.
     if (!multipart || attributes == 0 || part > (1 << 16)) break;
-    if (at >= n) throw FormatError(path, "truncated OpenEXR file: headers run to the end");
+    if (static_cast<std::int64_t>(in.tellg()) >= n)
+      throw FormatError(path, "truncated OpenEXR file: headers run to the end");
   }
 }
 
