@@ -2,7 +2,7 @@
 
 #include <cctype>
 #include <cmath>
-#include <sstream>
+#include <fstream>
 #include <string>
 
 #include <assimp/Importer.hpp>
@@ -11,7 +11,6 @@
 #include <fmt/format.h>
 
 #include "engine/camera/up_axis.h"
-#include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
 #include "engine/mesh/ply_io.h"
 #include "engine/synth/town.h"
@@ -37,7 +36,7 @@ namespace {
 // before reading them (a fuzzed 219-byte file asked for 38 GB). Every vertex
 // and face takes at least one byte, so neither count may exceed the file size.
 void CheckOffCounts(const std::filesystem::path& path) {
-  std::istringstream in(ReadFileToString(path));
+  std::ifstream in(path);  // the header only; Assimp reads the file next
   std::string magic;
   in >> magic;
   if (magic != "OFF") return;  // COFF, NOFF, ...: left to Assimp
