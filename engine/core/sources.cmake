@@ -11,4 +11,5 @@ list(APPEND SEMREC_ENGINE_HEADERS
   core/json_depth.h
   core/label_set.h
   core/log.h
-  core/memory.h)
+  core/memory.h
+  core/parallel.h)

@@ -6,12 +6,10 @@
 #include <string>
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
 
 #include "engine/core/errors.h"
 #include "engine/core/log.h"
+#include "engine/core/parallel.h"
 #include "engine/dataset/semrec_dataset.h"
 #include "engine/image/map_io.h"
 #include "mvs/stereo/depth_filters.h"
@@ -26,24 +24,20 @@ namespace {
 
 // Runs body(i) for i in [0, n) in parallel, one task per index, reporting
 // each finished index to the callback; stops taking new work once cancelled.
+// A failing view rethrows the error of the lowest index (see core/parallel.h).
 template <typename Body>
 void ForEachView(int n, std::atomic<int>* done, int total, const StereoProgressCallback& callback,
                  std::atomic<bool>* cancelled, Body body) {
   std::mutex mutex;
-  tbb::parallel_for(
-      tbb::blocked_range<int>(0, n, 1),
-      [&](const tbb::blocked_range<int>& range) {
-        for (int i = range.begin(); i < range.end(); ++i) {
-          if (cancelled->load()) return;
-          body(i);
-          const int d = ++*done;
-          if (callback) {
-            std::lock_guard<std::mutex> lock(mutex);
-            if (!callback(d, total)) cancelled->store(true);
-          }
-        }
-      },
-      tbb::simple_partitioner());
+  ParallelForEachIndex(n, [&](int i) {
+    if (cancelled->load()) return;
+    body(i);
+    const int d = ++*done;
+    if (callback) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!callback(d, total)) cancelled->store(true);
+    }
+  });
 }
 
 }  // namespace
@@ -85,7 +79,7 @@ DepthMapsSummary ComputeDepthMaps(const Dataset& dataset, const fs::path& root,
     for (int n : neighbors[v]) needed[n] = 1;
   }
   std::vector<std::optional<StereoView>> images(num_views);
-  tbb::parallel_for(0, num_views, [&](int v) {
+  ParallelForEachIndex(num_views, [&](int v) {
     if (needed[v]) images[v] = LoadStereoView(dataset, v);
   });
 

@@ -3,6 +3,7 @@
 #include "mvs/stereo/depth_maps.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/core/errors.h"
@@ -109,11 +110,15 @@ TEST(ComputeDepthMaps, BadImagesNameTheFile) {
   }
   d = MakeDataset(dir.path());
   d.cameras[1] = TestCamera(150, 120);  // images are 160 wide
-  try {
-    ComputeDepthMaps(d, dir.path(), o);
-    FAIL() << "expected ValueError";
-  } catch (const ValueError& e) {
-    EXPECT_NE(std::string(e.what()).find("v0.png"), std::string::npos) << e.what();
+  // Every view fails; the error names the first one whatever the thread count.
+  for (int threads : {1, 2, 4}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    try {
+      ComputeDepthMaps(d, dir.path(), o);
+      FAIL() << "expected ValueError";
+    } catch (const ValueError& e) {
+      EXPECT_NE(std::string(e.what()).find("v0.png"), std::string::npos) << threads << ": " << e.what();
+    }
   }
   o.best_k = 9;
   EXPECT_THROW(ComputeDepthMaps(d, dir.path(), o), ValueError);
