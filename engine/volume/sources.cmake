@@ -1,7 +1,9 @@
 list(APPEND SEMREC_ENGINE_SOURCES
   volume/grid_spec.cc
   volume/labeled_volume.cc
+  volume/vdb_byte_reader.cc
   volume/vdb_file_check.cc
+  volume/vdb_tree_check.cc
   volume/volume_io.cc)
 list(APPEND SEMREC_ENGINE_HEADERS
   volume/grid_spec.h

@@ -14,6 +14,8 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/volume/vdb_byte_reader.h"
+#include "engine/volume/vdb_tree_check.h"
 
 namespace semrec {
 namespace {
@@ -21,77 +23,11 @@ namespace {
 constexpr std::int64_t kVdbMagic = 0x56444220;
 constexpr std::uint32_t kFirstCheckedVersion = 222;  // per-grid compression
 constexpr std::uint32_t kLastCheckedVersion = 224;
-constexpr std::uint32_t kMaxStringBytes = 1u << 28;
-
-// Little-endian reads with bounds against the file size.
-class Reader {
- public:
-  explicit Reader(const std::filesystem::path& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw IoError(path, "cannot open for reading");
-    in_.seekg(0, std::ios::end);
-    size_ = static_cast<std::int64_t>(in_.tellg());
-    end_ = size_;
-    in_.seekg(0);
-  }
-  std::int64_t size() const { return size_; }
-  std::int64_t pos() { return static_cast<std::int64_t>(in_.tellg()); }
-
-  // Reads may not pass `end` (the file's end unless a grid's header is
-  // being walked: then its block position).
-  void set_end(std::int64_t end) { end_ = end; }
-
-  void Read(void* out, std::int64_t n, const char* what) {
-    Require(n, what);
-    const std::int64_t at = pos();
-    in_.read(static_cast<char*>(out), n);
-    if (!in_) throw IoError(path_, fmt::format("read failed at offset {}", at));
-  }
-  template <typename T>
-  T Value(const char* what) {
-    T v;
-    Read(&v, sizeof(T), what);
-    return v;
-  }
-  void Skip(std::int64_t n, const char* what) {
-    Require(n, what);
-    in_.seekg(pos() + n);
-  }
-  // Checked before allocating: OpenVDB allocates (and fills) a string of the
-  // size it reads before reading it.
-  std::string String(const char* what) {
-    const auto n = Value<std::uint32_t>(what);
-    if (n > kMaxStringBytes)
-      throw FormatError(path_, fmt::format("corrupt VDB file: {} claims {} bytes", what, n));
-    Require(n, what);
-    std::string s(n, '\0');
-    Read(s.data(), n, what);
-    return s;
-  }
-  void Require(std::int64_t n, const char* what) {
-    const std::int64_t at = pos();
-    if (at < 0 || n < 0 || at + n > end_)
-      throw FormatError(path_, fmt::format("truncated or corrupt VDB file: {} ({} bytes) at offset "
-                                           "{} runs past {} ({} bytes)", what, n, at,
-                                           end_ == size_ ? "the end" : "its grid's header", end_));
-  }
-  void Seek(std::int64_t at, const char* what) {
-    if (at < 0 || at > size_)
-      throw FormatError(path_, fmt::format("corrupt VDB file: {} offset {} is outside the file "
-                                           "({} bytes)", what, at, size_));
-    in_.seekg(at);
-  }
-
- private:
-  std::filesystem::path path_;
-  std::ifstream in_;
-  std::int64_t size_ = 0;
-  std::int64_t end_ = 0;
-};
 
 // A MetaMap as OpenVDB writes it (the file's and each grid's): count, then
 // name, type name and size-prefixed value each. `kind` ("file", "grid")
 // starts every message; `whose` names the owner in the count's.
-void CheckMetaMap(Reader& r, const std::filesystem::path& path, const std::string& kind,
+void CheckMetaMap(VdbByteReader& r, const std::filesystem::path& path, const std::string& kind,
                   const std::string& whose) {
   const auto num_meta = r.Value<std::int32_t>((kind + " metadata count").c_str());
   if (num_meta < 0 || num_meta > (1 << 20))
@@ -105,24 +41,23 @@ void CheckMetaMap(Reader& r, const std::filesystem::path& path, const std::strin
   }
 }
 
-// A grid's own header, from its position to its block position: compression
-// flags, metadata (count, then name, type and size-prefixed value each) and
-// the transform's type name — every size OpenVDB allocates by before the
-// tree (Archive::readGrid).
-void CheckGridHeader(Reader& r, const std::filesystem::path& path, const std::string& name,
-                     std::int64_t grid_pos, std::int64_t block_pos) {
+// A grid from its position to its end: compression flags, metadata (every
+// size OpenVDB allocates by, Archive::readGrid), the transform's type name,
+// then transform, topology and leaf buffers (vdb_tree_check.cc).
+void CheckGrid(VdbByteReader& r, const std::filesystem::path& path, VdbGridLayout grid,
+               std::int64_t grid_pos) {
   r.Seek(grid_pos, "grid position");
-  r.set_end(block_pos);
-  r.Value<std::uint32_t>("grid compression flags");
-  CheckMetaMap(r, path, "grid", fmt::format("grid '{}'", name));
-  r.String("grid transform type");
-  r.set_end(r.size());
+  r.set_end(grid.block_pos, "its grid's block position");
+  grid.compression = r.Value<std::uint32_t>("grid compression flags");
+  CheckMetaMap(r, path, "grid", fmt::format("grid '{}'", grid.name));
+  const std::string map_type = r.String("grid transform type");
+  CheckVdbGridTree(r, grid, map_type);
 }
 
 }  // namespace
 
 void CheckVdbFileStructure(const std::filesystem::path& path) {
-  Reader r(path);
+  VdbByteReader r(path);
   if (r.size() < 8 || r.Value<std::int64_t>("magic number") != kVdbMagic)
     throw FormatError(path, "not a VDB file (bad magic number)");
   const auto version = r.Value<std::uint32_t>("file version");
@@ -145,8 +80,11 @@ void CheckVdbFileStructure(const std::filesystem::path& path) {
   std::int64_t end = r.pos();
   for (std::int32_t g = 0; g < num_grids; ++g) {
     const std::string name = r.String("grid name");
-    r.String("grid type");
-    r.String("grid instance parent");
+    const std::string type = r.String("grid type");
+    // An instance shares another grid's tree and stores none; semrec never writes one.
+    if (!r.String("grid instance parent").empty())
+      throw FormatError(path, fmt::format("VDB grid '{}' is an instance of another grid (semrec "
+                                          "volumes store every tree)", name));
     const auto grid_pos = r.Value<std::int64_t>("grid position");
     const auto block_pos = r.Value<std::int64_t>("grid block position");
     end = r.Value<std::int64_t>("grid end position");
@@ -154,8 +92,8 @@ void CheckVdbFileStructure(const std::filesystem::path& path) {
       throw FormatError(path, fmt::format("truncated or corrupt VDB file: grid '{}' spans bytes "
                                           "[{}, {}) of a {}-byte file", name, grid_pos, end,
                                           r.size()));
-    CheckGridHeader(r, path, name, grid_pos, block_pos);
-    r.Seek(end, "grid end");
+    CheckGrid(r, path, {name, type, 0, block_pos, end}, grid_pos);
+    r.Seek(end, "grid end");  // the next descriptor follows its grid
   }
   if (end != r.size())
     throw FormatError(path, fmt::format("corrupt VDB file: grids end at byte {}, file has {}", end,

@@ -2,11 +2,12 @@
 // the sizes it reads: a truncated file can make it allocate gigabytes or spin
 // for minutes, and a file cut inside its last grid can load without error.
 // This walks the header, the file metadata, the grid descriptors and each
-// grid's own header (compression, metadata, transform type, up to its block
-// position) with bounds-checked reads — OpenVDB allocates every string and
-// metadata value at the size it reads (a fuzzed file asked for 2 x 1.7 GB) —
-// and requires every grid to end inside the file and the last one to end
-// exactly at its end.
+// grid whole with bounds-checked reads: its header (compression, metadata,
+// transform) — OpenVDB allocates every string and metadata value at the size
+// it reads (a fuzzed file asked for 2 x 1.7 GB) — then its tree topology and
+// leaf buffers, checking each compressed chunk against the node it fills
+// (vdb_tree_check.h: OpenVDB 10 overruns its buffer otherwise). Every grid
+// must end exactly at its end position, the last one at the file's end.
 //
 //   CheckVdbFileStructure(path);   // throws FormatError naming path
 //   StampContentUuid(tmp);          // after writing: content-derived file UUID
@@ -18,7 +19,8 @@
 namespace semrec {
 
 // Throws IoError when the file cannot be read, FormatError (naming the file
-// and the offending offset/value) when its structure is broken. Files of
+// and the offending offset/value) when its structure is broken, or when a
+// grid is of a type or transform semrec never writes. Files of
 // OpenVDB format versions other than 222..224 are accepted unchecked beyond
 // the header.
 void CheckVdbFileStructure(const std::filesystem::path& path);

@@ -152,6 +152,17 @@ TEST(ObjectPriorIo, BadFilesAreFormatErrorsNamingTheFile) {
   ExpectFormatError(f, "transform");
 }
 
+// fuzz_object_prior: a lower internal node's values stored "uncompressed"
+// with more bytes than the node holds; OpenVDB 10's bloscFromStream read them
+// into the node's buffer (a 496-byte heap overflow under ASan). Refused by the
+// structure check now, naming the chunk's size.
+TEST(ObjectPriorIo, FuzzedUncompressedChunkIsRefusedBeforeOpenVdbReadsIt) {
+  const fs::path input =
+      fs::path(SEMREC_FUZZ_REGRESSIONS_DIR) / "object-prior-uncompressed-chunk-overflow.vdb";
+  ASSERT_TRUE(fs::exists(input)) << input;
+  ExpectFormatError(input, "(negative: stored uncompressed)");
+}
+
 TEST(ObjectPriorIo, WriterRefusesAnInvalidPrior) {
   testing::ScratchDir dir;
   ObjectPrior p = SmallPrior();

@@ -223,23 +223,14 @@ TEST(VolumeIo, FuzzedGridMetadataSizeIsRefusedBeforeOpenVdbAllocates) {
   ExpectFormatError(input, [&] { LoadVolume(input); }, "grid metadata");
 }
 
-// fuzz_vdb: a leaf's blosc block claims 2^58 compressed bytes; OpenVDB's
-// bloscFromStream allocates that before reading. Bounding it would mean
-// parsing the tree (open, docs/reliability.md); in a normal build the
-// allocation throws std::bad_alloc and LoadVolume reports a malformed file.
-// Under ASan operator new cannot throw (it aborts), so the test is skipped
-// there.
-TEST(VolumeIo, FuzzedBloscSizeIsAFormatErrorInANormalBuild) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "under AddressSanitizer operator new aborts instead of throwing bad_alloc";
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  GTEST_SKIP() << "under AddressSanitizer operator new aborts instead of throwing bad_alloc";
-#endif
-#endif
+// fuzz_vdb: a leaf's blosc chunk claims 2^58 compressed bytes; OpenVDB's
+// bloscFromStream would allocate that before reading (bad_alloc in a normal
+// build, an abort under ASan). The tree walk refuses the file first (this
+// one already where its topology runs past the block position).
+TEST(VolumeIo, FuzzedBloscSizeIsRefusedBeforeOpenVdbAllocates) {
   const fs::path input = fs::path(SEMREC_FUZZ_REGRESSIONS_DIR) / "vdb-blosc-size-2e58.vdb";
   ASSERT_TRUE(fs::exists(input)) << input;
-  ExpectFormatError(input, [&] { LoadVolume(input); });
+  ExpectFormatError(input, [&] { LoadVolume(input); }, "corrupt VDB file");
 }
 
 }  // namespace

@@ -1,0 +1,236 @@
+#include "engine/volume/vdb_tree_check.h"
+
+#include <array>
+#include <bit>
+#include <cstring>
+#include <map>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "engine/core/errors.h"
+#include "engine/volume/vdb_byte_reader.h"
+
+namespace semrec {
+namespace {
+
+// io::COMPRESS_* (openvdb/io/Compression.h).
+constexpr std::uint32_t kZip = 0x1, kActiveMask = 0x2, kBlosc = 0x4;
+// Per-node metadata byte of io::readCompressedValues.
+constexpr std::int8_t kNoMaskAndOneInactiveVal = 2, kMaskAndNoInactiveVals = 3,
+                      kMaskAndOneInactiveVal = 4, kMaskAndTwoInactiveVals = 5,
+                      kNoMaskAndAllVals = 6;
+// Node masks of the 5-4-3 tree, in bytes: 8^3, 16^3 and 32^3 bits.
+constexpr int kLeafMaskBytes = 64, kLowerMaskBytes = 512, kUpperMaskBytes = 4096;
+constexpr int kBloscHeaderBytes = 16;  // BLOSC_MIN_HEADER_LENGTH
+
+// Bytes each map type's read() consumes (openvdb/math/Maps.h): a Mat4d for the
+// affine maps, Vec3d members for the others. semrec writes UniformScaleTranslateMap.
+int MapBytes(const std::string& type) {
+  static const std::map<std::string, int> kBytes = {
+      {"AffineMap", 128},        {"UnitaryMap", 128},         {"ScaleMap", 120},
+      {"UniformScaleMap", 120},  {"TranslationMap", 24},      {"ScaleTranslateMap", 144},
+      {"UniformScaleTranslateMap", 144}};
+  const auto it = kBytes.find(type);
+  return it == kBytes.end() ? -1 : it->second;
+}
+
+// A leaf's value mask as the topology gave it: the buffers must repeat it
+// (with a seekable stream OpenVDB uses the topology's copy, else the buffers').
+struct LeafMask {
+  std::uint64_t hash;
+  int active;
+};
+
+struct Mask {
+  std::vector<std::uint8_t> bytes;
+  int CountOn() const {
+    int n = 0;
+    for (size_t i = 0; i + 8 <= bytes.size(); i += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, &bytes[i], 8);
+      n += std::popcount(w);
+    }
+    return n;
+  }
+  bool IsOn(int i) const { return (bytes[static_cast<size_t>(i) >> 3] >> (i & 7)) & 1; }
+  std::uint64_t Hash() const {  // FNV-1a
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::uint8_t b : bytes) h = (h ^ b) * 1099511628211ull;
+    return h;
+  }
+};
+
+class TreeWalk {
+ public:
+  TreeWalk(VdbByteReader& r, const VdbGridLayout& grid, int value_bytes, bool from_half)
+      : r_(r), grid_(grid), value_bytes_(value_bytes), from_half_(from_half) {}
+
+  void Topology() {
+    r_.Value<std::int32_t>("tree buffer count");  // OpenVDB only warns when != 1
+    r_.Skip(value_bytes_, "root background");
+    const auto num_tiles = r_.Value<std::uint32_t>("root tile count");
+    const auto num_children = r_.Value<std::uint32_t>("root child count");
+    for (std::uint32_t t = 0; t < num_tiles; ++t) {
+      r_.Skip(12 + value_bytes_, "root tile");
+      const auto active = r_.Value<std::uint8_t>("root tile active flag");
+      if (active > 1) Fail(fmt::format("root tile {} has active flag {} (not 0 or 1)", t, active));
+    }
+    for (std::uint32_t c = 0; c < num_children; ++c) {
+      std::array<std::int32_t, 3> origin;
+      r_.Read(origin.data(), sizeof(origin), "root child origin");
+      std::vector<LeafMask> leaves;
+      Internal(kUpperMaskBytes, &leaves);
+      // The root keeps children in a map by origin: a repeated origin
+      // replaces the earlier child, and buffers follow the map's order.
+      children_[origin] = std::move(leaves);
+    }
+  }
+
+  void Buffers() {
+    for (const auto& [origin, leaves] : children_) {
+      for (const LeafMask& leaf : leaves) {
+        const Mask mask = ReadMask(kLeafMaskBytes, "leaf buffer value mask");
+        if (mask.Hash() != leaf.hash)
+          Fail(fmt::format("the leaf buffer at offset {} repeats a value mask other than its "
+                           "topology's", r_.pos() - kLeafMaskBytes));
+        Values(kLeafMaskBytes * 8, kLeafMaskBytes, leaf.active, "leaf");
+      }
+    }
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& what) {
+    throw FormatError(r_.path(), fmt::format("corrupt VDB file: grid '{}': {}", grid_.name, what));
+  }
+
+  Mask ReadMask(int bytes, const char* what) {
+    Mask m;
+    m.bytes.resize(static_cast<size_t>(bytes));
+    r_.Read(m.bytes.data(), bytes, what);
+    return m;
+  }
+
+  // InternalNode::readTopology: child mask, value mask, the node's values,
+  // then each child in mask order.
+  void Internal(int mask_bytes, std::vector<LeafMask>* leaves) {
+    const Mask child = ReadMask(mask_bytes, "internal node child mask");
+    const Mask value = ReadMask(mask_bytes, "internal node value mask");
+    Values(mask_bytes * 8, mask_bytes, value.CountOn(), "internal node");
+    for (int i = 0; i < mask_bytes * 8; ++i) {
+      if (!child.IsOn(i)) continue;
+      if (mask_bytes == kUpperMaskBytes) {
+        Internal(kLowerMaskBytes, leaves);
+      } else {
+        const Mask leaf = ReadMask(kLeafMaskBytes, "leaf value mask");
+        leaves->push_back({leaf.Hash(), leaf.CountOn()});
+      }
+    }
+  }
+
+  // io::readCompressedValues: metadata byte, optional inactive values and
+  // selection mask, then the (active or all) values as one chunk.
+  void Values(int num_values, int mask_bytes, int active, const char* node) {
+    const auto meta = r_.Value<std::int8_t>("node value metadata");
+    if (meta == kNoMaskAndOneInactiveVal || meta == kMaskAndOneInactiveVal ||
+        meta == kMaskAndTwoInactiveVals)
+      r_.Skip(value_bytes_, "inactive value");
+    if (meta == kMaskAndTwoInactiveVals) r_.Skip(value_bytes_, "second inactive value");
+    if (meta == kMaskAndNoInactiveVals || meta == kMaskAndOneInactiveVal ||
+        meta == kMaskAndTwoInactiveVals)
+      r_.Skip(mask_bytes, "selection mask");
+    const bool only_active = (grid_.compression & kActiveMask) && meta != kNoMaskAndAllVals;
+    Chunk(only_active ? active : num_values, node);
+  }
+
+  // io::readData / HalfReader: raw, zip or blosc, each chunk prefixed by its
+  // size (negative: stored uncompressed).
+  void Chunk(std::int64_t count, const char* node) {
+    if (from_half_ && count < 1) return;  // HalfReader reads nothing then
+    const std::int64_t bytes = count * (from_half_ ? 2 : value_bytes_);
+    if (!(grid_.compression & (kBlosc | kZip))) {
+      r_.Skip(bytes, "uncompressed values");
+      return;
+    }
+    const bool blosc = grid_.compression & kBlosc;  // blosc wins when both are set
+    const std::int64_t at = r_.pos();
+    const auto n = r_.Value<std::int64_t>(blosc ? "blosc chunk size" : "zip chunk size");
+    if (n <= 0) {
+      if (n != -bytes)
+        Fail(fmt::format("the {} values at offset {} have chunk size {} (negative: stored "
+                         "uncompressed); the node holds {} values, {} bytes", node, at, n, count,
+                         bytes));
+      r_.Skip(bytes, "uncompressed chunk");
+      return;
+    }
+    r_.Require(n, blosc ? "blosc chunk" : "zip chunk");
+    if (blosc) {
+      // blosc_decompress trusts its header (c-blosc 1 takes no source size):
+      // its compressed size must be the chunk's, its uncompressed size the node's.
+      if (n < kBloscHeaderBytes)
+        Fail(fmt::format("the blosc chunk at offset {} has {} bytes, less than its header", at, n));
+      std::array<std::uint8_t, kBloscHeaderBytes> h;
+      r_.Read(h.data(), kBloscHeaderBytes, "blosc header");
+      std::uint32_t nbytes, cbytes;
+      std::memcpy(&nbytes, &h[4], 4);
+      std::memcpy(&cbytes, &h[12], 4);
+      if (cbytes != n || nbytes != bytes)
+        Fail(fmt::format("the blosc chunk of {} values at offset {} ({} bytes) claims {} "
+                         "compressed and {} uncompressed bytes; expected {} and {}",
+                         node, at, n, cbytes, nbytes, n, bytes));
+      r_.Skip(n - kBloscHeaderBytes, "blosc chunk");
+    } else {
+      r_.Skip(n, "zip chunk");  // zlib's uncompress bounds both buffers
+    }
+  }
+
+  VdbByteReader& r_;
+  const VdbGridLayout& grid_;
+  const int value_bytes_;
+  const bool from_half_;
+  std::map<std::array<std::int32_t, 3>, std::vector<LeafMask>> children_;
+};
+
+}  // namespace
+
+void CheckVdbGridTree(VdbByteReader& r, const VdbGridLayout& grid, const std::string& map_type) {
+  const auto fail = [&](const std::string& what) {
+    throw FormatError(r.path(), fmt::format("corrupt VDB file: grid '{}': {}", grid.name, what));
+  };
+  const int map_bytes = MapBytes(map_type);
+  if (map_bytes < 0)
+    fail(fmt::format("transform '{}' is not a linear map (semrec writes "
+                     "UniformScaleTranslateMap)", map_type));
+  r.Skip(map_bytes, "transform");
+
+  static const std::string kHalf = "_HalfFloat";
+  std::string type = grid.type;
+  const bool half = type.size() > kHalf.size() && type.ends_with(kHalf);
+  if (half) type.resize(type.size() - kHalf.size());
+  // The value types of semrec's grids: float occupancies and distances, int32 labels.
+  int value_bytes = 0;
+  bool real = false;
+  if (type == "Tree_float_5_4_3") {
+    value_bytes = 4;
+    real = true;
+  } else if (type == "Tree_int32_5_4_3") {
+    value_bytes = 4;
+  } else {
+    fail(fmt::format("grid type '{}' is not one semrec writes (Tree_float_5_4_3, "
+                     "Tree_int32_5_4_3)", grid.type));
+  }
+
+  TreeWalk walk(r, grid, value_bytes, half && real);
+  r.set_end(grid.block_pos, "its grid's block position");
+  walk.Topology();
+  if (r.pos() != grid.block_pos)
+    fail(fmt::format("the topology ends at byte {}, the block position is {}", r.pos(),
+                     grid.block_pos));
+  r.set_end(grid.end_pos, "its grid's end");
+  walk.Buffers();
+  if (r.pos() != grid.end_pos)
+    fail(fmt::format("the leaf buffers end at byte {}, the grid at {}", r.pos(), grid.end_pos));
+  r.reset_end();
+}
+
+}  // namespace semrec
