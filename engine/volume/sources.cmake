@@ -3,6 +3,7 @@ list(APPEND SEMREC_ENGINE_SOURCES
   volume/labeled_volume.cc
   volume/vdb_byte_reader.cc
   volume/vdb_file_check.cc
+  volume/vdb_meta_check.cc
   volume/vdb_tree_check.cc
   volume/volume_io.cc)
 list(APPEND SEMREC_ENGINE_HEADERS

@@ -15,6 +15,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
 #include "engine/volume/vdb_byte_reader.h"
+#include "engine/volume/vdb_meta_check.h"
 #include "engine/volume/vdb_tree_check.h"
 
 namespace semrec {
@@ -24,34 +25,36 @@ constexpr std::int64_t kVdbMagic = 0x56444220;
 constexpr std::uint32_t kFirstCheckedVersion = 222;  // per-grid compression
 constexpr std::uint32_t kLastCheckedVersion = 224;
 
-// A MetaMap as OpenVDB writes it (the file's and each grid's): count, then
-// name, type name and size-prefixed value each. `kind` ("file", "grid")
-// starts every message; `whose` names the owner in the count's.
-void CheckMetaMap(VdbByteReader& r, const std::filesystem::path& path, const std::string& kind,
-                  const std::string& whose) {
-  const auto num_meta = r.Value<std::int32_t>((kind + " metadata count").c_str());
-  if (num_meta < 0 || num_meta > (1 << 20))
-    throw FormatError(path, fmt::format("corrupt VDB file: {} metadata count {}", whose, num_meta));
-  const std::string name = kind + " metadata name", type = kind + " metadata type",
-                    size = kind + " metadata size", value = kind + " metadata value";
-  for (std::int32_t i = 0; i < num_meta; ++i) {
-    r.String(name.c_str());
-    r.String(type.c_str());
-    r.Skip(r.Value<std::uint32_t>(size.c_str()), value.c_str());
+// OpenVDB stamps every file with a random UUID (Archive::writeHeader; no API
+// sets it), so equal volumes would give different bytes. The header is: magic
+// (int64), file version, library major, minor (uint32 each), grid-offsets flag
+// (char), then the UUID as 36 ASCII characters at byte 21. We replace it with
+// a name-based (version 5, SHA-1) UUID of the file's bytes with that field
+// blanked, so equal content gives equal files and different content different
+// UUIDs (what OpenVDB uses the UUID for: telling files apart).
+constexpr size_t kUuidOffset = 8 + 3 * 4 + 1;
+constexpr size_t kUuidSize = 36;
+
+bool LooksLikeUuid(std::string_view s) {
+  if (s.size() != kUuidSize) return false;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const bool dash = i == 8 || i == 13 || i == 18 || i == 23;
+    if (dash ? s[i] != '-' : !std::isxdigit(static_cast<unsigned char>(s[i]))) return false;
   }
+  return true;
 }
 
-// A grid from its position to its end: compression flags, metadata (every
-// size OpenVDB allocates by, Archive::readGrid), the transform's type name,
-// then transform, topology and leaf buffers (vdb_tree_check.cc).
-void CheckGrid(VdbByteReader& r, const std::filesystem::path& path, VdbGridLayout grid,
-               std::int64_t grid_pos) {
+// A grid from its position to its end: compression flags, metadata
+// (vdb_meta_check.h), the transform's type name, then transform, topology and
+// leaf buffers (vdb_tree_check.h).
+void CheckGrid(VdbByteReader& r, VdbGridLayout grid, std::int64_t grid_pos) {
   r.Seek(grid_pos, "grid position");
   r.set_end(grid.block_pos, "its grid's block position");
   grid.compression = r.Value<std::uint32_t>("grid compression flags");
-  CheckMetaMap(r, path, "grid", fmt::format("grid '{}'", grid.name));
+  VdbMetaInfo meta;
+  CheckVdbMetaMap(r, "grid", fmt::format("grid '{}'", grid.name), &meta);
   const std::string map_type = r.String("grid transform type");
-  CheckVdbGridTree(r, grid, map_type);
+  CheckVdbGridTree(r, grid, meta, map_type);
 }
 
 }  // namespace
@@ -64,12 +67,22 @@ void CheckVdbFileStructure(const std::filesystem::path& path) {
   if (version < kFirstCheckedVersion)
     throw FormatError(path, fmt::format("VDB file version {} is older than semrec volumes ({})",
                                         version, kFirstCheckedVersion));
-  if (version > kLastCheckedVersion) return;  // newer layout: leave it to OpenVDB
+  // OpenVDB 10 reads a newer version as its own (with a warning), so a
+  // version bump alone must not skip the walk.
+  if (version > kLastCheckedVersion)
+    throw FormatError(path, fmt::format("VDB file version {} is newer than OpenVDB 10's ({})",
+                                        version, kLastCheckedVersion));
   r.Value<std::uint32_t>("library major version");
   r.Value<std::uint32_t>("library minor version");
   const char has_offsets = r.Value<char>("grid offsets flag");
-  r.Skip(36, "uuid");
-  CheckMetaMap(r, path, "file", "file");
+  // OpenVDB parses the UUID with boost's operator>>, which skips whitespace:
+  // anything but 36 UUID characters would move its position, not ours.
+  std::string uuid(kUuidSize, '\0');
+  r.Read(uuid.data(), kUuidSize, "uuid");
+  if (!LooksLikeUuid(uuid))
+    throw FormatError(path, "corrupt VDB file: the header's UUID (byte 21) is not 36 UUID characters");
+  VdbMetaInfo file_meta;
+  CheckVdbMetaMap(r, "file", "file", &file_meta);
   const auto num_grids = r.Value<std::int32_t>("grid count");
   if (num_grids < 0 || num_grids > (1 << 20))
     throw FormatError(path, fmt::format("corrupt VDB file: grid count {}", num_grids));
@@ -92,36 +105,13 @@ void CheckVdbFileStructure(const std::filesystem::path& path) {
       throw FormatError(path, fmt::format("truncated or corrupt VDB file: grid '{}' spans bytes "
                                           "[{}, {}) of a {}-byte file", name, grid_pos, end,
                                           r.size()));
-    CheckGrid(r, path, {name, type, 0, block_pos, end}, grid_pos);
+    CheckGrid(r, {name, type, 0, block_pos, end}, grid_pos);
     r.Seek(end, "grid end");  // the next descriptor follows its grid
   }
   if (end != r.size())
     throw FormatError(path, fmt::format("corrupt VDB file: grids end at byte {}, file has {}", end,
                                         r.size()));
 }
-
-namespace {
-
-// OpenVDB stamps every file with a random UUID (Archive::writeHeader; no API
-// sets it), so equal volumes would give different bytes. The header is: magic
-// (int64), file version, library major, minor (uint32 each), grid-offsets flag
-// (char), then the UUID as 36 ASCII characters at byte 21. We replace it with
-// a name-based (version 5, SHA-1) UUID of the file's bytes with that field
-// blanked, so equal content gives equal files and different content different
-// UUIDs (what OpenVDB uses the UUID for: telling files apart).
-constexpr size_t kUuidOffset = 8 + 3 * 4 + 1;
-constexpr size_t kUuidSize = 36;
-
-bool LooksLikeUuid(std::string_view s) {
-  if (s.size() != kUuidSize) return false;
-  for (size_t i = 0; i < s.size(); ++i) {
-    const bool dash = i == 8 || i == 13 || i == 18 || i == 23;
-    if (dash ? s[i] != '-' : !std::isxdigit(static_cast<unsigned char>(s[i]))) return false;
-  }
-  return true;
-}
-
-}  // namespace
 
 void StampContentUuid(const std::filesystem::path& file) {
   std::string bytes = ReadFileToString(file);

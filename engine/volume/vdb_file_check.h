@@ -19,10 +19,9 @@
 namespace semrec {
 
 // Throws IoError when the file cannot be read, FormatError (naming the file
-// and the offending offset/value) when its structure is broken, or when a
-// grid is of a type or transform semrec never writes. Files of
-// OpenVDB format versions other than 222..224 are accepted unchecked beyond
-// the header.
+// and the offending offset/value) when its structure is broken, when a grid
+// is of a type or transform semrec never writes, or when the file's format
+// version is not 222..224 (OpenVDB 10 would read a newer one as 224).
 void CheckVdbFileStructure(const std::filesystem::path& path);
 
 // Replaces the random UUID OpenVDB writes into every file header by a

@@ -1,5 +1,6 @@
 #include "engine/volume/vdb_tree_check.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstring>
@@ -10,6 +11,7 @@
 
 #include "engine/core/errors.h"
 #include "engine/volume/vdb_byte_reader.h"
+#include "engine/volume/vdb_meta_check.h"
 
 namespace semrec {
 namespace {
@@ -35,12 +37,9 @@ int MapBytes(const std::string& type) {
   return it == kBytes.end() ? -1 : it->second;
 }
 
-// A leaf's value mask as the topology gave it: the buffers must repeat it
-// (with a seekable stream OpenVDB uses the topology's copy, else the buffers').
-struct LeafMask {
-  std::uint64_t hash;
-  int active;
-};
+// The upper internal node spans 32 x 16 x 8 voxels per axis: root keys are
+// multiples of it in every file OpenVDB writes.
+constexpr std::int32_t kRootKeyAlign = 4096;
 
 struct Mask {
   std::vector<std::uint8_t> bytes;
@@ -54,12 +53,17 @@ struct Mask {
     return n;
   }
   bool IsOn(int i) const { return (bytes[static_cast<size_t>(i) >> 3] >> (i & 7)) & 1; }
-  std::uint64_t Hash() const {  // FNV-1a
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::uint8_t b : bytes) h = (h ^ b) * 1099511628211ull;
-    return h;
+  bool Overlaps(const Mask& o) const {
+    for (size_t i = 0; i < bytes.size(); ++i)
+      if (bytes[i] & o.bytes[i]) return true;
+    return false;
   }
 };
+
+// A leaf's value mask as the topology gave it: the buffers must repeat it
+// (with a seekable stream OpenVDB uses the topology's copy, else the buffers').
+using LeafMask = std::array<std::uint8_t, kLeafMaskBytes>;
+using Key = std::array<std::int32_t, 3>;
 
 class TreeWalk {
  public:
@@ -71,30 +75,37 @@ class TreeWalk {
     r_.Skip(value_bytes_, "root background");
     const auto num_tiles = r_.Value<std::uint32_t>("root tile count");
     const auto num_children = r_.Value<std::uint32_t>("root child count");
+    std::map<Key, int> tiles;
     for (std::uint32_t t = 0; t < num_tiles; ++t) {
-      r_.Skip(12 + value_bytes_, "root tile");
+      RootKey("root tile", &tiles);
+      r_.Skip(value_bytes_, "root tile value");
       const auto active = r_.Value<std::uint8_t>("root tile active flag");
       if (active > 1) Fail(fmt::format("root tile {} has active flag {} (not 0 or 1)", t, active));
     }
     for (std::uint32_t c = 0; c < num_children; ++c) {
-      std::array<std::int32_t, 3> origin;
-      r_.Read(origin.data(), sizeof(origin), "root child origin");
+      const Key key = RootKey("root child", &tiles);
       std::vector<LeafMask> leaves;
       Internal(kUpperMaskBytes, &leaves);
-      // The root keeps children in a map by origin: a repeated origin
-      // replaces the earlier child, and buffers follow the map's order.
-      children_[origin] = std::move(leaves);
+      // The root keeps its children in a map by origin; the buffers follow
+      // the map's (lexicographic) order.
+      children_[key] = std::move(leaves);
     }
+  }
+
+  std::int64_t num_leaves() const {
+    std::int64_t n = 0;
+    for (const auto& [key, leaves] : children_) n += static_cast<std::int64_t>(leaves.size());
+    return n;
   }
 
   void Buffers() {
     for (const auto& [origin, leaves] : children_) {
       for (const LeafMask& leaf : leaves) {
         const Mask mask = ReadMask(kLeafMaskBytes, "leaf buffer value mask");
-        if (mask.Hash() != leaf.hash)
+        if (!std::equal(leaf.begin(), leaf.end(), mask.bytes.begin()))
           Fail(fmt::format("the leaf buffer at offset {} repeats a value mask other than its "
                            "topology's", r_.pos() - kLeafMaskBytes));
-        Values(kLeafMaskBytes * 8, kLeafMaskBytes, leaf.active, "leaf");
+        Values(kLeafMaskBytes * 8, kLeafMaskBytes, mask.CountOn(), "leaf");
       }
     }
   }
@@ -102,6 +113,21 @@ class TreeWalk {
  private:
   [[noreturn]] void Fail(const std::string& what) {
     throw FormatError(r_.path(), fmt::format("corrupt VDB file: grid '{}': {}", grid_.name, what));
+  }
+
+  // A root key: aligned to the upper node's size (unaligned keys reach
+  // undefined behaviour in RootNode's lookups) and not repeated (OpenVDB
+  // would drop the earlier node or tile).
+  Key RootKey(const char* what, std::map<Key, int>* seen) {
+    Key key;
+    r_.Read(key.data(), sizeof(key), what);
+    for (std::int32_t v : key)
+      if (v % kRootKeyAlign != 0)
+        Fail(fmt::format("{} at ({}, {}, {}) is not aligned to {} voxels", what, key[0], key[1],
+                         key[2], kRootKeyAlign));
+    if (!seen->emplace(key, 0).second)
+      Fail(fmt::format("two root entries at ({}, {}, {})", key[0], key[1], key[2]));
+    return key;
   }
 
   Mask ReadMask(int bytes, const char* what) {
@@ -116,6 +142,11 @@ class TreeWalk {
   void Internal(int mask_bytes, std::vector<LeafMask>* leaves) {
     const Mask child = ReadMask(mask_bytes, "internal node child mask");
     const Mask value = ReadMask(mask_bytes, "internal node value mask");
+    // A slot is a child or a tile value; OpenVDB never sets both bits, and
+    // its value iterators would read the child pointer as a value.
+    if (child.Overlaps(value))
+      Fail(fmt::format("an internal node before offset {} marks slots as both child and active "
+                       "value", r_.pos()));
     Values(mask_bytes * 8, mask_bytes, value.CountOn(), "internal node");
     for (int i = 0; i < mask_bytes * 8; ++i) {
       if (!child.IsOn(i)) continue;
@@ -123,7 +154,9 @@ class TreeWalk {
         Internal(kLowerMaskBytes, leaves);
       } else {
         const Mask leaf = ReadMask(kLeafMaskBytes, "leaf value mask");
-        leaves->push_back({leaf.Hash(), leaf.CountOn()});
+        LeafMask m;
+        std::copy(leaf.bytes.begin(), leaf.bytes.end(), m.begin());
+        leaves->push_back(m);
       }
     }
   }
@@ -188,12 +221,13 @@ class TreeWalk {
   const VdbGridLayout& grid_;
   const int value_bytes_;
   const bool from_half_;
-  std::map<std::array<std::int32_t, 3>, std::vector<LeafMask>> children_;
+  std::map<Key, std::vector<LeafMask>> children_;
 };
 
 }  // namespace
 
-void CheckVdbGridTree(VdbByteReader& r, const VdbGridLayout& grid, const std::string& map_type) {
+void CheckVdbGridTree(VdbByteReader& r, const VdbGridLayout& grid, const VdbMetaInfo& meta,
+                      const std::string& map_type) {
   const auto fail = [&](const std::string& what) {
     throw FormatError(r.path(), fmt::format("corrupt VDB file: grid '{}': {}", grid.name, what));
   };
@@ -220,6 +254,13 @@ void CheckVdbGridTree(VdbByteReader& r, const VdbGridLayout& grid, const std::st
                      "Tree_int32_5_4_3)", grid.type));
   }
 
+  // OpenVDB takes the half-float choice from the grid's metadata (its own
+  // readMeta replaces the flag the type suffix set); writers set both.
+  const bool meta_half = meta.save_float_as_half.value_or(false);
+  if (meta_half != half)
+    fail(fmt::format("the type '{}' and the metadata is_saved_as_half_float ({}) disagree",
+                     grid.type, meta_half));
+
   TreeWalk walk(r, grid, value_bytes, half && real);
   r.set_end(grid.block_pos, "its grid's block position");
   walk.Topology();
@@ -230,6 +271,10 @@ void CheckVdbGridTree(VdbByteReader& r, const VdbGridLayout& grid, const std::st
   walk.Buffers();
   if (r.pos() != grid.end_pos)
     fail(fmt::format("the leaf buffers end at byte {}, the grid at {}", r.pos(), grid.end_pos));
+  // OpenVDB allocates the delayed-load table by its own count: one per leaf.
+  if (meta.delayed_load_count && *meta.delayed_load_count != walk.num_leaves())
+    fail(fmt::format("file_delayed_load has {} entries for {} leaves", *meta.delayed_load_count,
+                     walk.num_leaves()));
   r.reset_end();
 }
 

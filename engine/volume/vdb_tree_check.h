@@ -11,7 +11,7 @@
 // against the values the node holds, and blosc headers against the chunk.
 //
 //   r.Seek(transform_pos, "transform");
-//   CheckVdbGridTree(r, {name, type, compression, block_pos, end_pos});
+//   CheckVdbGridTree(r, {name, type, compression, block_pos, end_pos}, meta, map_type);
 #pragma once
 
 #include <cstdint>
@@ -20,6 +20,7 @@
 namespace semrec {
 
 class VdbByteReader;
+struct VdbMetaInfo;
 
 struct VdbGridLayout {
   std::string name;           // for messages
@@ -33,6 +34,8 @@ struct VdbGridLayout {
 // the grid's end. FormatError naming the grid, the offset and the value when
 // a size disagrees, the grid's value type or transform is one semrec does not
 // write, or the walk does not end exactly at the block and end positions.
-void CheckVdbGridTree(VdbByteReader& r, const VdbGridLayout& grid, const std::string& map_type);
+// `meta` is what the grid's metadata said (half floats, delayed-load table).
+void CheckVdbGridTree(VdbByteReader& r, const VdbGridLayout& grid, const VdbMetaInfo& meta,
+                      const std::string& map_type);
 
 }  // namespace semrec

@@ -6,4 +6,6 @@ if(_app_tests)
   semrec_add_test(apps_test SOURCES ${_app_tests} DEPS semrec::engine
     SANITIZER_HEAVY "KillResume.ResumedRunsEndWithTheLabelsOfAnUninterruptedRun")
   add_dependencies(apps_test semrec)
+  # Committed inputs the app tests read (the network descriptions in mvs/models/).
+  target_compile_definitions(apps_test PRIVATE SEMREC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -5,8 +5,9 @@
 // clock times ("_utc"), process memory, the output folder's own path, and the
 // "0.06 s (5e6 vox-it/s)" tail of solver reports. Every .vdb carries a
 // content-derived UUID (engine/volume/vdb_file_check.h), so it is compared
-// byte for byte too. Not covered: `semrec scores` with a network (needs
-// ../shared) and COLMAP's own SfM.
+// byte for byte too. `semrec scores` with the CamVid network needs ../shared
+// (skipped without it). Not covered: COLMAP's own SfM (an external binary;
+// semrec runs it single-threaded, see mvs/sfm).
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -242,6 +243,32 @@ TEST(Determinism, StereoDepthMapsAreIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(report.find("completeness 0.0%"), std::string::npos) << report;
   ASSERT_TRUE(fs::is_directory(dir / "t1" / "depth"));
   ASSERT_TRUE(fs::is_directory(dir / "t1" / "confidence"));
+  ExpectSameOutputs(dir / "t1", dir / "t2");
+}
+
+// The ESPNet CamVid network through OpenCV's DNN module on two frames: the
+// score maps (half-float EXR) must not depend on the thread count.
+TEST(Determinism, NetworkScoresAreIdenticalForOneAndTwoThreads) {
+  SEMREC_REQUIRE_SHARED_DATA("camvid_0016E5");
+  SEMREC_REQUIRE_SHARED_DATA("models");
+  testing::ScratchDir dir;
+  RunSemrecOk("convert '" + (testing::SharedDataDir() / "camvid_0016E5" / "colmap_sparse").string() +
+              "' --out '" + (dir / "ws").string() + "' --to semrec");
+  // Two views, no points: keep the first two images of the COLMAP text model.
+  std::istringstream in(ReadFileToString(dir / "ws" / "sparse" / "images.txt"));
+  std::string kept, line;
+  for (int n = 0; n < 4 && std::getline(in, line);)
+    if (!line.starts_with("#")) {
+      kept += line + "\n";
+      ++n;
+    }
+  WriteTextFileAtomically(dir / "ws" / "sparse" / "images.txt", kept);
+  WriteTextFileAtomically(dir / "ws" / "sparse" / "points3D.txt", "");
+  RunBoth(dir.path(), "scores '" + (dir / "ws").string() + "' --model '" +
+                          (fs::path(SEMREC_SOURCE_DIR) / "mvs" / "models" / "espnet_camvid_480x360.json").string() +
+                          "' --model-dir '" + (testing::SharedDataDir() / "models").string() +
+                          "' --out {out}");
+  ASSERT_EQ(Contents(dir / "t1").size(), 2u);
   ExpectSameOutputs(dir / "t1", dir / "t2");
 }
 

@@ -1,6 +1,7 @@
-// The tree walk of CheckVdbFileStructure against OpenVDB's own writer: every
+// The walk of CheckVdbFileStructure against OpenVDB's own writer: every
 // layout OpenVDB writes for semrec's value types passes (and reads back), and
-// chunks corrupted at known offsets are refused before OpenVDB reads them.
+// fields corrupted at known offsets (chunks, metadata, header, root keys,
+// node masks) are refused before OpenVDB reads them.
 #include <climits>
 #include <cstring>
 #include <type_traits>
@@ -180,6 +181,118 @@ TEST(VdbTreeCheck, BloscHeaderThatDisagreesWithItsChunkIsRefused) {
           << e.what();
     }
   }
+}
+
+// Writes `bytes` and expects CheckVdbFileStructure to refuse it with `needle`.
+void ExpectRefused(const fs::path& path, const std::string& bytes, const std::string& needle) {
+  testing::WriteBytes(path, bytes);
+  try {
+    CheckVdbFileStructure(path);
+    ADD_FAILURE() << "expected FormatError containing '" << needle << "'";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+std::string Le32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
+// A size-prefixed string as OpenVDB writes names and type names.
+std::string VdbString(const std::string& s) { return Le32(static_cast<std::uint32_t>(s.size())) + s; }
+
+size_t FindOnce(const std::string& bytes, const std::string& what) {
+  const size_t at = bytes.find(what);
+  EXPECT_NE(at, std::string::npos);
+  EXPECT_EQ(bytes.find(what, at + 1), std::string::npos) << "pattern not unique";
+  return at;
+}
+
+TEST(VdbFileCheck, HeaderFieldsOpenVdbWouldReadDifferentlyAreRefused) {
+  EnsureOpenVdbInitialized();
+  ScratchDir dir;
+  Write(dir / "g.vdb", {MakeGrid<openvdb::Int32Grid>("n", 4)}, openvdb::io::COMPRESS_BLOSC);
+  const std::string good = ReadFileToString(dir / "g.vdb");
+  std::string b = good;
+  const std::uint32_t newer = 225;  // OpenVDB 10 would read it as 224
+  std::memcpy(&b[8], &newer, 4);
+  ExpectRefused(dir / "bad.vdb", b, "version 225 is newer");
+  b = good;
+  b[21 + 3] = ' ';  // boost's UUID parser skips whitespace: positions would diverge
+  ExpectRefused(dir / "bad.vdb", b, "UUID");
+}
+
+// Typed metadata is read at its type's size whatever the file declares.
+TEST(VdbFileCheck, MetadataOfTheWrongSizeOrABoolOtherThanZeroOrOneIsRefused) {
+  EnsureOpenVdbInitialized();
+  ScratchDir dir;
+  auto grid = MakeGrid<openvdb::Int32Grid>("n", 5);
+  grid->insertMeta("semrec_i", openvdb::Int32Metadata(7));
+  grid->insertMeta("semrec_b", openvdb::BoolMetadata(true));
+  Write(dir / "g.vdb", {grid}, openvdb::io::COMPRESS_BLOSC);
+  const std::string good = ReadFileToString(dir / "g.vdb");
+  std::string b = good;
+  const size_t i = FindOnce(b, VdbString("semrec_i") + VdbString("int32") + Le32(4));
+  b.replace(i + 12 + 9, 4, Le32(100));
+  ExpectRefused(dir / "bad.vdb", b, "'semrec_i' of type int32 declares 100 bytes");
+  b = good;
+  const size_t k = FindOnce(b, VdbString("semrec_b") + VdbString("bool") + Le32(1));
+  b[k + 12 + 8 + 4] = 2;
+  ExpectRefused(dir / "bad.vdb", b, "'semrec_b' is a bool of value 2");
+}
+
+// OpenVDB takes half floats from is_saved_as_half_float, not the type suffix.
+TEST(VdbFileCheck, HalfFloatFlagThatDisagreesWithTheTypeIsRefused) {
+  EnsureOpenVdbInitialized();
+  ScratchDir dir;
+  auto grid = MakeGrid<openvdb::FloatGrid>("f", 6);
+  grid->setSaveFloatAsHalf(true);
+  Write(dir / "h.vdb", {grid}, openvdb::io::COMPRESS_NONE);
+  std::string b = ReadFileToString(dir / "h.vdb");
+  const size_t at = FindOnce(b, VdbString("is_saved_as_half_float") + VdbString("bool") + Le32(1));
+  ASSERT_EQ(b[at + 26 + 8 + 4], 1);
+  b[at + 26 + 8 + 4] = 0;  // full floats by metadata, half by type: 2x the bytes
+  ExpectRefused(dir / "bad.vdb", b, "is_saved_as_half_float (false) disagree");
+}
+
+// The delayed-load table OpenVDB writes into every grid: one entry per leaf.
+TEST(VdbFileCheck, DelayedLoadTableThatDisagreesWithTheTreeIsRefused) {
+  EnsureOpenVdbInitialized();
+  ScratchDir dir;
+  Write(dir / "g.vdb", {MakeGrid<openvdb::Int32Grid>("n", 7)}, openvdb::io::COMPRESS_BLOSC);
+  std::string b = ReadFileToString(dir / "g.vdb");
+  const size_t at = FindOnce(b, VdbString("file_delayed_load") + VdbString("__delayedload"));
+  const size_t count_at = at + 21 + 17 + 4;
+  std::uint32_t count;
+  std::memcpy(&count, &b[count_at], 4);
+  EXPECT_EQ(count, 2u);  // the random leaf and the leaf with inactive values
+  b.replace(count_at, 4, Le32(count + 1000000));
+  ExpectRefused(dir / "bad.vdb", b, "file_delayed_load");
+}
+
+// Root keys start the topology: after the transform (UniformScaleMap, 120
+// bytes), the buffer count, the background, the tile and child counts and
+// the one root tile (key, value, active flag).
+TEST(VdbFileCheck, UnalignedOrRepeatedRootKeysAndChildSlotsWithValuesAreRefused) {
+  EnsureOpenVdbInitialized();
+  ScratchDir dir;
+  Write(dir / "g.vdb", {MakeGrid<openvdb::Int32Grid>("n", 8)}, openvdb::io::COMPRESS_BLOSC);
+  const std::string good = ReadFileToString(dir / "g.vdb");
+  const size_t topology = FindOnce(good, VdbString("UniformScaleMap")) + 19 + 120;
+  std::uint32_t tiles, children;
+  std::memcpy(&tiles, &good[topology + 8], 4);
+  std::memcpy(&children, &good[topology + 12], 4);
+  ASSERT_EQ(tiles, 1u);
+  ASSERT_EQ(children, 1u);
+  const size_t tile_key = topology + 16, child_key = tile_key + 12 + 4 + 1;
+  std::string b = good;
+  b.replace(child_key, 4, Le32(1));
+  ExpectRefused(dir / "bad.vdb", b, "not aligned to 4096");
+  b = good;
+  b.replace(child_key, 12, good.substr(tile_key, 12));
+  ExpectRefused(dir / "bad.vdb", b, "two root entries");
+  b = good;
+  const size_t child_mask = child_key + 12, value_mask = child_mask + 4096;
+  ASSERT_EQ(good[child_mask] & 1, 1);  // slot 0 holds the lower node of the leaves
+  b[value_mask] = static_cast<char>(b[value_mask] | 1);
+  ExpectRefused(dir / "bad.vdb", b, "both child and active value");
 }
 
 // Every cut of a valid file is refused by the walk itself, before OpenVDB.
