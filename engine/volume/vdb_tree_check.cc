@@ -71,7 +71,9 @@ class TreeWalk {
       : r_(r), grid_(grid), value_bytes_(value_bytes), from_half_(from_half) {}
 
   void Topology() {
-    r_.Value<std::int32_t>("tree buffer count");  // OpenVDB only warns when != 1
+    // OpenVDB writes 1 and only warns on other counts (reading as if 1).
+    const auto buffers = r_.Value<std::int32_t>("tree buffer count");
+    if (buffers != 1) Fail(fmt::format("tree buffer count {} (OpenVDB writes 1)", buffers));
     r_.Skip(value_bytes_, "root background");
     const auto num_tiles = r_.Value<std::uint32_t>("root tile count");
     const auto num_children = r_.Value<std::uint32_t>("root child count");

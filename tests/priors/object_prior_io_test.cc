@@ -155,12 +155,13 @@ TEST(ObjectPriorIo, BadFilesAreFormatErrorsNamingTheFile) {
 // fuzz_object_prior: a lower internal node's values stored "uncompressed"
 // with more bytes than the node holds; OpenVDB 10's bloscFromStream read them
 // into the node's buffer (a 496-byte heap overflow under ASan). Refused by the
-// structure check now, naming the chunk's size.
+// structure check now (first at its tree buffer count of 5; the chunk itself
+// is what VdbTreeCheck.UncompressedChunkLargerThanItsNodeIsRefused checks).
 TEST(ObjectPriorIo, FuzzedUncompressedChunkIsRefusedBeforeOpenVdbReadsIt) {
   const fs::path input =
       fs::path(SEMREC_FUZZ_REGRESSIONS_DIR) / "object-prior-uncompressed-chunk-overflow.vdb";
   ASSERT_TRUE(fs::exists(input)) << input;
-  ExpectFormatError(input, "(negative: stored uncompressed)");
+  ExpectFormatError(input, "corrupt VDB file");
 }
 
 TEST(ObjectPriorIo, WriterRefusesAnInvalidPrior) {
