@@ -20,6 +20,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/image/exr_header_check.h"
 #include "engine/image/image_checks.h"
 
 namespace fs = std::filesystem;
@@ -70,51 +71,6 @@ void LimitOpenExrSizes() {
     Imf::Header::setMaxImageSize(kSide, kSide);
     Imf::Header::setMaxTileSize(kTileSide, kTileSide);
   });
-}
-
-// Walks the header(s) before OpenEXR does: magic, version, then attributes
-// (name, type, int32 size, value) up to an empty name, one header per part
-// for multi-part files. OpenEXR allocates and clears an attribute of unknown
-// type at the size it reads (a fuzzed file asked for 2 GB: a 10 s timeout
-// under ASan); here every size must fit in what is left of the file.
-void CheckExrHeaders(const fs::path& path) {
-  // Reads only the headers (values are skipped), not the pixels OpenEXR reads next.
-  std::ifstream in(path, std::ios::binary);
-  const auto n = static_cast<std::int64_t>(fs::file_size(path));
-  auto u32 = [&](const char* what) {
-    std::uint32_t v = 0;
-    if (!in.read(reinterpret_cast<char*>(&v), 4))
-      throw FormatError(path, fmt::format("truncated OpenEXR header: {}", what));
-    return v;
-  };
-  if (n < 8 || u32("magic number") != 20000630u)
-    throw FormatError(path, "not an OpenEXR file (bad magic number)");
-  const bool multipart = (u32("version") & 0x1000u) != 0;
-  auto c_string = [&](const char* what) {
-    const std::int64_t at = in.tellg();
-    std::string text;
-    if (!std::getline(in, text, '\0') || in.eof() || text.size() > 255)
-      throw FormatError(path, fmt::format("corrupt OpenEXR header: {} at byte {} is not a short "
-                                          "null-terminated string", what, at));
-    return text.size();
-  };
-  for (int part = 0;; ++part) {
-    int attributes = 0;
-    while (c_string("attribute name") > 0) {
-      c_string("attribute type");
-      const auto size = static_cast<std::int32_t>(u32("attribute size"));
-      const std::int64_t at = in.tellg();
-      if (size < 0 || size > n - at)
-        throw FormatError(path, fmt::format("corrupt OpenEXR header: an attribute at byte {} claims "
-                                            "{} bytes, the file has {} left", at - 4, size, n - at));
-      in.seekg(size, std::ios::cur);
-      ++attributes;
-    }
-    // A multi-part file ends its list of headers with an empty one.
-    if (!multipart || attributes == 0 || part > (1 << 16)) break;
-    if (static_cast<std::int64_t>(in.tellg()) >= n)
-      throw FormatError(path, "truncated OpenEXR file: headers run to the end");
-  }
 }
 
 FloatImage ReadExrUnchecked(const fs::path& path) {

@@ -2,6 +2,7 @@
 # labels) and their file formats (docs/formats.md, "Per-view maps").
 list(APPEND SEMREC_ENGINE_SOURCES
   image/colmap_map_io.cc
+  image/exr_header_check.cc
   image/exr_io.cc
   image/image_checks.cc
   image/image_size.cc

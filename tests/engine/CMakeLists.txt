@@ -13,5 +13,7 @@ foreach(dir ${_areas})
 endforeach()
 
 # Inputs the fuzz harnesses found, committed as they were (tests/fuzz/regressions/).
-target_compile_definitions(engine_volume_test PRIVATE
-  SEMREC_FUZZ_REGRESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")
+foreach(t engine_volume_test engine_image_test)
+  target_compile_definitions(${t} PRIVATE
+    SEMREC_FUZZ_REGRESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")
+endforeach()

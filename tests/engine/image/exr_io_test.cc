@@ -10,6 +10,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfPreviewImage.h>
 #include <OpenEXR/ImfStringVectorAttribute.h>
 #include <OpenEXR/ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
@@ -26,6 +27,7 @@ using testing::FileBytes;
 using testing::RandomImage;
 using testing::ScratchDir;
 using testing::WriteBytes;
+namespace fs = std::filesystem;
 
 // Writes an EXR directly with OpenEXR (an independent writer): channels in
 // `names`, pixel (x, y) of channel c = 1000 c + 10 y + x, data window origin
@@ -238,6 +240,70 @@ TEST(ExrIo, AttributeSizeBeyondTheFileIsRefusedBeforeOpenExrAllocates) {
       "\x00\x40\x00\x00\x00\x00";
   WriteBytes(dir / "attr.exr", std::string(kBytes, sizeof(kBytes) - 1));
   ExpectThrows<FormatError>([&] { ReadExr(dir / "attr.exr"); }, {"attr.exr", "claims"});
+}
+
+// Offset of the value of attribute `name` of `type` in an EXR file's bytes
+// (after its name, type and int32 size).
+size_t AttributeValueAt(const std::string& bytes, const std::string& name, const std::string& type) {
+  const std::string key = name + std::string(1, '\0') + type + std::string(1, '\0');
+  const size_t at = bytes.find(key);
+  EXPECT_NE(at, std::string::npos) << name;
+  return at + key.size() + 4;
+}
+
+void PutInt32(std::string* bytes, size_t at, std::int32_t v) { std::memcpy(&(*bytes)[at], &v, 4); }
+
+// fuzz_exr (out of memory): a string inside the stringvector semrec_channels
+// claimed 1.75 GB; OpenEXR sizes each string by its own length, not by the
+// attribute's. The committed input is refused by the header walk; the
+// constructed one below isolates the string length.
+TEST(ExrIo, StringInsideAStringVectorLongerThanItsAttributeIsRefused) {
+  const fs::path fuzzed =
+      fs::path(SEMREC_FUZZ_REGRESSIONS_DIR) / "exr-stringvector-1.75GB-string.exr";
+  ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
+  ExpectThrows<FormatError>([&] { ReadExr(fuzzed); }, {"corrupt OpenEXR header"});
+
+  ScratchDir dir;
+  WriteExr(dir / "good.exr", RandomImage(4, 3, {"Z", "conf"}, 0.0f, 1.0f));
+  std::string bytes = FileBytes(dir / "good.exr");
+  const size_t value = AttributeValueAt(bytes, "semrec_channels", "stringvector");
+  PutInt32(&bytes, value, 1751711944);  // the first string's length
+  WriteBytes(dir / "bad.exr", bytes);
+  ExpectThrows<FormatError>([&] { ReadExr(dir / "bad.exr"); },
+                            {"bad.exr", "stringvector 'semrec_channels'", "1751711944"});
+}
+
+// OpenEXR reads a known type at its own size whatever the file declares.
+TEST(ExrIo, KnownAttributeTypeWithAnotherSizeIsRefused) {
+  ScratchDir dir;
+  WriteExr(dir / "good.exr", RandomImage(4, 3, {"Z"}, 0.0f, 1.0f));
+  std::string bytes = FileBytes(dir / "good.exr");
+  PutInt32(&bytes, AttributeValueAt(bytes, "compression", "compression") - 4, 2);
+  WriteBytes(dir / "bad.exr", bytes);
+  ExpectThrows<FormatError>([&] { ReadExr(dir / "bad.exr"); },
+                            {"bad.exr", "'compression' of type compression", "declares 2 bytes"});
+}
+
+// A preview allocates width x height RGBA pixels whatever its attribute holds.
+TEST(ExrIo, PreviewLargerThanItsAttributeIsRefused) {
+  ScratchDir dir;
+  Imf::Header header(2, 2);
+  header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+  header.setPreviewImage(Imf::PreviewImage(2, 2));
+  {
+    float px[4] = {1, 2, 3, 4};
+    Imf::OutputFile out((dir / "p.exr").c_str(), header);
+    Imf::FrameBuffer fb;
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px), sizeof(float), 2 * sizeof(float)));
+    out.setFrameBuffer(fb);
+    out.writePixels(2);
+  }
+  EXPECT_NO_THROW(ReadExr(dir / "p.exr"));
+  std::string bytes = FileBytes(dir / "p.exr");
+  PutInt32(&bytes, AttributeValueAt(bytes, "preview", "preview"), 40000);  // width
+  WriteBytes(dir / "bad.exr", bytes);
+  ExpectThrows<FormatError>([&] { ReadExr(dir / "bad.exr"); },
+                            {"bad.exr", "preview 'preview'", "40000x2"});
 }
 
 TEST(ExrIo, WriterRejectsBadImages) {
