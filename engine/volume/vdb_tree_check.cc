@@ -77,15 +77,15 @@ class TreeWalk {
     r_.Skip(value_bytes_, "root background");
     const auto num_tiles = r_.Value<std::uint32_t>("root tile count");
     const auto num_children = r_.Value<std::uint32_t>("root child count");
-    std::map<Key, int> tiles;
+    std::map<Key, int> keys;  // tiles' and children's: one table in RootNode
     for (std::uint32_t t = 0; t < num_tiles; ++t) {
-      RootKey("root tile", &tiles);
+      RootKey("root tile", &keys);
       r_.Skip(value_bytes_, "root tile value");
       const auto active = r_.Value<std::uint8_t>("root tile active flag");
       if (active > 1) Fail(fmt::format("root tile {} has active flag {} (not 0 or 1)", t, active));
     }
     for (std::uint32_t c = 0; c < num_children; ++c) {
-      const Key key = RootKey("root child", &tiles);
+      const Key key = RootKey("root child", &keys);
       std::vector<LeafMask> leaves;
       Internal(kUpperMaskBytes, &leaves);
       // The root keeps its children in a map by origin; the buffers follow
