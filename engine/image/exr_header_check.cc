@@ -151,9 +151,7 @@ class HeaderWalk {
 }  // namespace
 
 void CheckExrHeaders(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw IoError(path, "cannot open for reading");
-  HeaderWalk walk(path);
+  HeaderWalk walk(path);  // ReadExr has checked that the file opens
   walk.Run();
 }
 

@@ -1,5 +1,7 @@
 #include "engine/volume/vdb_byte_reader.h"
 
+#include <cstring>
+
 #include <fmt/format.h>
 
 #include "engine/core/errors.h"
@@ -51,6 +53,15 @@ void VdbByteReader::Require(std::int64_t n, const char* what) {
     throw FormatError(path_, fmt::format("truncated or corrupt VDB file: {} ({} bytes) at offset "
                                          "{} runs past {} ({} bytes)", what, n, at, end_name_,
                                          end_));
+}
+
+VdbByteReader::BloscSizes VdbByteReader::BloscHeader(const char* what) {
+  unsigned char h[kBloscHeaderBytes];
+  Read(h, kBloscHeaderBytes, what);
+  BloscSizes sizes;
+  std::memcpy(&sizes.uncompressed, &h[4], 4);
+  std::memcpy(&sizes.compressed, &h[12], 4);
+  return sizes;
 }
 
 void VdbByteReader::Seek(std::int64_t at, const char* what) {

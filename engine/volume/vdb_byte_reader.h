@@ -45,6 +45,14 @@ class VdbByteReader {
   std::string String(const char* what);
   // FormatError unless n more bytes lie before the current end.
   void Require(std::int64_t n, const char* what);
+  // The sizes in a blosc chunk's 16-byte header (c-blosc 1 trusts both):
+  // reads the header, FormatError when fewer than 16 bytes are left.
+  struct BloscSizes {
+    std::uint32_t uncompressed;  // nbytes, at +4
+    std::uint32_t compressed;    // cbytes, at +12: the whole chunk, header included
+  };
+  static constexpr int kBloscHeaderBytes = 16;  // BLOSC_MIN_HEADER_LENGTH
+  BloscSizes BloscHeader(const char* what);
   // Absolute seek; FormatError outside the file.
   void Seek(std::int64_t at, const char* what);
 

@@ -1,7 +1,5 @@
 #include "engine/volume/vdb_meta_check.h"
 
-#include <array>
-#include <cstring>
 #include <map>
 
 #include <fmt/format.h>
@@ -12,7 +10,7 @@
 namespace semrec {
 namespace {
 
-constexpr int kBloscHeaderBytes = 16;  // BLOSC_MIN_HEADER_LENGTH
+constexpr int kBloscHeaderBytes = VdbByteReader::kBloscHeaderBytes;
 constexpr std::uint32_t kNoCompressedSizes = 0xffffffffu;
 constexpr std::int64_t kBloscPadBytes = 128;  // compression::BLOSC_PAD_BYTES
 
@@ -68,11 +66,7 @@ class MetaWalk {
       Fail(fmt::format("'{}': blosc chunk of {} bytes at offset {} is shorter than its header",
                        name, bytes, at));
     r_.Require(bytes, "delayed-load blosc chunk");
-    std::array<std::uint8_t, kBloscHeaderBytes> h;
-    r_.Read(h.data(), kBloscHeaderBytes, "delayed-load blosc header");
-    std::uint32_t nbytes, cbytes;
-    std::memcpy(&nbytes, &h[4], 4);
-    std::memcpy(&cbytes, &h[12], 4);
+    const auto [nbytes, cbytes] = r_.BloscHeader("delayed-load blosc header");
     // OpenVDB's bloscCompress pads inputs under 128 bytes to 128; the reader
     // allocates what the header claims, so nothing else is accepted.
     const bool padded = expected < kBloscPadBytes && nbytes == kBloscPadBytes;

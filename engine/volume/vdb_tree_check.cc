@@ -5,6 +5,7 @@
 #include <bit>
 #include <cstring>
 #include <map>
+#include <set>
 #include <vector>
 
 #include <fmt/format.h>
@@ -24,7 +25,7 @@ constexpr std::int8_t kNoMaskAndOneInactiveVal = 2, kMaskAndNoInactiveVals = 3,
                       kNoMaskAndAllVals = 6;
 // Node masks of the 5-4-3 tree, in bytes: 8^3, 16^3 and 32^3 bits.
 constexpr int kLeafMaskBytes = 64, kLowerMaskBytes = 512, kUpperMaskBytes = 4096;
-constexpr int kBloscHeaderBytes = 16;  // BLOSC_MIN_HEADER_LENGTH
+constexpr int kBloscHeaderBytes = VdbByteReader::kBloscHeaderBytes;
 
 // Bytes each map type's read() consumes (openvdb/math/Maps.h): a Mat4d for the
 // affine maps, Vec3d members for the others. semrec writes UniformScaleTranslateMap.
@@ -77,7 +78,7 @@ class TreeWalk {
     r_.Skip(value_bytes_, "root background");
     const auto num_tiles = r_.Value<std::uint32_t>("root tile count");
     const auto num_children = r_.Value<std::uint32_t>("root child count");
-    std::map<Key, int> keys;  // tiles' and children's: one table in RootNode
+    std::set<Key> keys;  // tiles' and children's: one table in RootNode
     for (std::uint32_t t = 0; t < num_tiles; ++t) {
       RootKey("root tile", &keys);
       r_.Skip(value_bytes_, "root tile value");
@@ -120,14 +121,14 @@ class TreeWalk {
   // A root key: aligned to the upper node's size (unaligned keys reach
   // undefined behaviour in RootNode's lookups) and not repeated (OpenVDB
   // would drop the earlier node or tile).
-  Key RootKey(const char* what, std::map<Key, int>* seen) {
+  Key RootKey(const char* what, std::set<Key>* seen) {
     Key key;
     r_.Read(key.data(), sizeof(key), what);
     for (std::int32_t v : key)
       if (v % kRootKeyAlign != 0)
         Fail(fmt::format("{} at ({}, {}, {}) is not aligned to {} voxels", what, key[0], key[1],
                          key[2], kRootKeyAlign));
-    if (!seen->emplace(key, 0).second)
+    if (!seen->insert(key).second)
       Fail(fmt::format("two root entries at ({}, {}, {})", key[0], key[1], key[2]));
     return key;
   }
@@ -204,11 +205,7 @@ class TreeWalk {
       // its compressed size must be the chunk's, its uncompressed size the node's.
       if (n < kBloscHeaderBytes)
         Fail(fmt::format("the blosc chunk at offset {} has {} bytes, less than its header", at, n));
-      std::array<std::uint8_t, kBloscHeaderBytes> h;
-      r_.Read(h.data(), kBloscHeaderBytes, "blosc header");
-      std::uint32_t nbytes, cbytes;
-      std::memcpy(&nbytes, &h[4], 4);
-      std::memcpy(&cbytes, &h[12], 4);
+      const auto [nbytes, cbytes] = r_.BloscHeader("blosc header");
       if (cbytes != n || nbytes != bytes)
         Fail(fmt::format("the blosc chunk of {} values at offset {} ({} bytes) claims {} "
                          "compressed and {} uncompressed bytes; expected {} and {}",
