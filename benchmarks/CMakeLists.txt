@@ -11,3 +11,7 @@ semrec_project_warnings(dataterm_bench)
 add_executable(stereo_bench stereo_bench.cc)
 target_link_libraries(stereo_bench PRIVATE semrec::mvs semrec::engine benchmark::benchmark TBB::tbb)
 semrec_project_warnings(stereo_bench)
+
+add_executable(volume_io_bench volume_io_bench.cc)
+target_link_libraries(volume_io_bench PRIVATE semrec::engine benchmark::benchmark)
+semrec_project_warnings(volume_io_bench)
