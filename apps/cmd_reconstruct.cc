@@ -188,6 +188,23 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
       ->capture_default_str();
   sub->add_option("--sky-weight", p.dataterm.sky_weight, "Weight γ of the sky term")
       ->capture_default_str();
+  sub->add_option("--class-offset", p.dataterm.class_offset_voxels,
+                  "Least depth behind the measured surface where the class costs start, voxels")
+      ->capture_default_str();
+  sub->add_option("--class-offset-sigmas", p.dataterm.class_offset_sigmas,
+                  "The same least depth in units of sigma(d)")
+      ->capture_default_str();
+  sub->add_flag("!--no-class-precision", p.dataterm.class_precision_weighting,
+                "Do not weight class costs by 1 / (1 + sigma(d) / voxel)");
+  sub->add_option("--class-depth", p.dataterm.class_depth_voxels,
+                  "Depth of the layer that receives the class costs, voxels")
+      ->capture_default_str();
+  sub->add_option("--class-free-mix", p.dataterm.free_class_cost_mix,
+                  "Class cost of free space between the best (0) and the mean (1) class cost")
+      ->capture_default_str();
+  sub->add_option("--free-space-weight", p.dataterm.free_space_weight,
+                  "Reward of free space in front of the band, per view")
+      ->capture_default_str();
   sub->add_option("--iterations", p.solver.max_iterations, "Solver iteration limit")
       ->capture_default_str();
   sub->add_option("--gap-tolerance", p.solver.gap_tolerance, "Relative primal-dual gap to stop at")

@@ -29,6 +29,14 @@ double DataTermOptions::BandM(double depth_m, double voxel_size_m) const {
   return std::max(band_voxels * voxel_size_m, band_sigmas * DepthSigmaM(depth_m));
 }
 
+double DataTermOptions::ClassOffsetM(double depth_m, double voxel_size_m) const {
+  return std::max(class_offset_voxels * voxel_size_m, class_offset_sigmas * DepthSigmaM(depth_m));
+}
+
+double DataTermOptions::ClassPrecisionWeight(double depth_m, double voxel_size_m) const {
+  return class_precision_weighting ? 1.0 / (1.0 + DepthSigmaM(depth_m) / voxel_size_m) : 1.0;
+}
+
 bool DataTermOptions::Check(std::string* why) const {
   auto fail = [&](std::string_view field, double value, std::string_view rule) {
     if (why) *why = fmt::format("DataTermOptions.{} = {} must be {}", field, value, rule);
@@ -46,6 +54,8 @@ bool DataTermOptions::Check(std::string* why) const {
     return fail("class_depth_voxels", class_depth_voxels, "> 0");
   if (!non_negative(class_offset_voxels))
     return fail("class_offset_voxels", class_offset_voxels, ">= 0");
+  if (!non_negative(class_offset_sigmas))
+    return fail("class_offset_sigmas", class_offset_sigmas, ">= 0");
   if (!non_negative(sky_weight)) return fail("sky_weight", sky_weight, ">= 0");
   if (!non_negative(free_space_weight))
     return fail("free_space_weight", free_space_weight, ">= 0");
@@ -69,6 +79,8 @@ nlohmann::json DataTermOptions::ToJson() const {
           {"class_weight", class_weight},
           {"class_depth_voxels", class_depth_voxels},
           {"class_offset_voxels", class_offset_voxels},
+          {"class_offset_sigmas", class_offset_sigmas},
+          {"class_precision_weighting", class_precision_weighting},
           {"sky_weight", sky_weight},
           {"free_space_weight", free_space_weight},
           {"free_class_cost_mix", free_class_cost_mix},

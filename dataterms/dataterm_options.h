@@ -44,27 +44,38 @@ struct DataTermOptions {
   // Weight of the class costs σ_i relative to the band (>= 0).
   double class_weight = 1.0;
   // Depth behind the measured surface that receives the class costs, in
-  // voxels (> 0); the class costs go to (d + class_offset, d + class_offset + class_depth].
+  // voxels (> 0); the class costs go to (d + offset, d + offset + class_depth].
   double class_depth_voxels = 3.0;
-  // Where the class layer starts behind the measured depth, in voxels (>= 0);
-  // it starts at d + max(class_offset_voxels · voxel, band_sigmas · σ(d)).
-  // Class costs favour occupied (free pays more, see free_class_cost_mix), so
-  // a layer that starts at d leaks in front of the surface wherever depths are
-  // noisy; starting it deeper keeps that bias inside the solid.
-  double class_offset_voxels = 2.0;
+  // Where the class layer starts behind the measured depth, in voxels (>= 0):
+  // offset = max(class_offset_voxels · voxel, class_offset_sigmas · σ(d)).
+  // Class costs favour occupied a little (free pays more, see
+  // free_class_cost_mix), so a layer that starts right at d leaks in front of
+  // the surface; one voxel keeps that bias inside the solid.
+  double class_offset_voxels = 1.0;
+  // The same offset in noise standard deviations (>= 0). 0: a far view's
+  // layer is not pushed 2σ (metres) behind its depth, where it lands past
+  // thin solids and, at a facade's foot, under the terrain (docs/dataterms.md,
+  // "Why these defaults").
+  double class_offset_sigmas = 0.0;
+  // Weight each pixel's class costs by 1 / (1 + σ(d) / voxel): a view whose
+  // depth is uncertain by many voxels cannot say which voxels its class
+  // belongs to, so precise (near) views decide the labels where they see.
+  bool class_precision_weighting = true;
   // Weight γ of the sky term (>= 0): a pixel whose best class is sky rewards
   // free space along its whole ray by γ·min(0, σ_sky − min_{i≠sky} σ_i).
   double sky_weight = 0.5;
   // Reward of free space in front of the band, per view (>= 0, < beta so that
-  // one outlier depth cannot outvote the band of a well-seen surface). 0.6
+  // one outlier depth cannot outvote the band of a well-seen surface). 0.9
   // rather than a token value: open spaces seen only from far (courtyards seen
-  // from the air) need it to stay open against the smoothness.
-  double free_space_weight = 0.6;
+  // from the air) need it to stay open against the smoothness, and it trims
+  // the voxel of fat that noisy far views leave on facades.
+  double free_space_weight = 0.9;
   // Class cost of free space in the class layer: σ_0 = min_i σ_i + free_class_cost_mix ·
   // (mean_i σ_i − min_i σ_i), in [0, 1]. 1 is the seed's mean; any value above 0
   // rewards occupied over free behind every depth and, with noisy depths,
-  // fattens surfaces (docs/dataterms.md, "Why these defaults").
-  double free_class_cost_mix = 1.0;
+  // fattens surfaces; 0 leaves occupancy to the band alone and thins poles
+  // (docs/dataterms.md, "Why these defaults").
+  double free_class_cost_mix = 0.5;
   // Largest class cost σ_i = −log p_i (> 0): a confident mistake costs at most this.
   double class_cost_clamp = 4.0;
   // Depths beyond this are skipped and counted (> 0, metres).
@@ -82,6 +93,11 @@ struct DataTermOptions {
   // The band half-width δ(d) and the noise σ(d) at measured depth d, metres.
   double DepthSigmaM(double depth_m) const { return depth_sigma_per_m2 * depth_m * depth_m; }
   double BandM(double depth_m, double voxel_size_m) const;
+  // Where the class layer starts behind the measured depth d, metres.
+  double ClassOffsetM(double depth_m, double voxel_size_m) const;
+  // The factor of a pixel's class costs at measured depth d (1 without
+  // class_precision_weighting).
+  double ClassPrecisionWeight(double depth_m, double voxel_size_m) const;
 
   // False with *why naming the field, its value and the rule it breaks.
   bool Check(std::string* why) const;

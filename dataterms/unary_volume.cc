@@ -41,12 +41,11 @@ bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_si
     for (int l = 1; l < num_labels; ++l) out[l * stride] += band_cost;
     said = true;
   }
-  const double class_begin =
-      d + std::max(options.class_offset_voxels * voxel_size_m,
-                   options.band_sigmas * options.DepthSigmaM(d));
+  const double class_begin = d + options.ClassOffsetM(d, voxel_size_m);
   if (ev.has_classes() && z_m > class_begin &&
       z_m <= class_begin + options.class_depth_voxels * voxel_size_m) {
-    const float cw = static_cast<float>(options.class_weight * w);
+    const float cw = static_cast<float>(options.class_weight * w *
+                                        options.ClassPrecisionWeight(d, voxel_size_m));
     const float* sigma = &ev.class_cost[static_cast<size_t>(pixel) * ev.num_labels];
     for (int l = 0; l < num_labels; ++l) out[l * stride] += cw * sigma[l];
     said = true;

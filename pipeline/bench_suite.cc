@@ -258,6 +258,9 @@ void ReadReconstructKeys(Fields& f, BenchConfiguration* c) {
   f.Number("class_weight", &r.dataterm.class_weight);
   f.Number("class_depth_voxels", &r.dataterm.class_depth_voxels);
   f.Number("class_offset_voxels", &r.dataterm.class_offset_voxels);
+  f.Number("class_offset_sigmas", &r.dataterm.class_offset_sigmas);
+  f.Number("free_class_cost_mix", &r.dataterm.free_class_cost_mix);
+  f.Bool("class_precision_weighting", &r.dataterm.class_precision_weighting);
   f.Number("sky_weight", &r.dataterm.sky_weight);
   f.Number("free_space_weight", &r.dataterm.free_space_weight);
   f.Number("tsdf_truncation_voxels", &r.dataterm.tsdf_truncation_voxels);

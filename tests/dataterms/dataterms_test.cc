@@ -126,6 +126,7 @@ TEST(DataTerms, SemanticClassCostsGoBehindTheSurface) {
   options.free_class_cost_mix = 1;    // free pays the mean (the seed's rule)
   options.class_cost_clamp = 4;
   options.class_weight = 1;
+  options.class_precision_weighting = false;  // its factor: ClassLayerFollowsTheNoiseModel
   UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
   ASSERT_EQ(costs.num_labels, 5);
   // Renormalized over non-ignored classes (all five here): p sums to 1.
@@ -156,6 +157,7 @@ TEST(DataTerms, ClassLayerOffsetAndFreeCostMix) {
   options.class_cost_clamp = 4;
   options.class_weight = 1;
   options.free_space_weight = 0.05;
+  options.class_precision_weighting = false;
   UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
   const double s_ground = -std::log(0.6), s_building = -std::log(0.3), s_other = 4.0;
   const double mean = (s_ground + s_building + 2 * s_other) / 4;
@@ -173,6 +175,46 @@ TEST(DataTerms, ClassLayerOffsetAndFreeCostMix) {
   EXPECT_NEAR(costs.Cost({5, 4, 23}, 3), s_other, 1e-5);
   // k = 25 (z = 2.55): behind both: nothing.
   for (int l = 0; l < 5; ++l) EXPECT_EQ(costs.Cost({5, 4, 25}, l), 0.0f);
+}
+
+TEST(DataTerms, ClassLayerFollowsTheNoiseModel) {
+  // σ(2.05) = 0.02 · 2.05² = 0.08405 m, 0.8405 voxels of 0.1 m. Precision
+  // weighting scales the class costs by 1 / (1 + 0.8405); class_offset_sigmas
+  // = 2 moves the layer to d + 2σ = 2.2181 m: (2.2181, 2.4181].
+  PlaneScene scene(2.05);
+  scene.AddScores({0.1f, 0.6f, 0.3f, 0.0f, 0.0f});
+  DataTermOptions options;
+  options.depth_sigma_per_m2 = 0.02;
+  options.band_voxels = 1;
+  options.band_sigmas = 1;            // band [1.966, 2.134]
+  options.class_offset_voxels = 0.5;  // 0.05 m < 2σ: the sigmas decide
+  options.class_offset_sigmas = 2;
+  options.class_depth_voxels = 2;
+  options.free_class_cost_mix = 0;    // free pays the best class cost
+  options.class_cost_clamp = 4;
+  options.class_weight = 1;
+  const double sigma = 0.02 * 2.05 * 2.05;
+  const double factor = 1.0 / (1.0 + sigma / 0.1);
+  EXPECT_NEAR(options.ClassOffsetM(2.05, 0.1), 2 * sigma, 1e-12);
+  EXPECT_NEAR(options.ClassOffsetM(0.5, 0.1), 0.05, 1e-12);  // near: the voxel floor
+  EXPECT_NEAR(options.ClassPrecisionWeight(2.05, 0.1), factor, 1e-12);
+  UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  const double s_ground = -std::log(0.6), s_building = -std::log(0.3);
+  // k = 21 (z = 2.15): behind the band, before the layer: nothing.
+  for (int l = 0; l < 5; ++l) EXPECT_EQ(costs.Cost({5, 4, 21}, l), 0.0f) << l;
+  // k = 22, 23 (z = 2.25, 2.35): in the layer, scaled by the factor.
+  for (int k : {22, 23}) {
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 0), factor * s_ground, 1e-5) << k;
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 1), factor * s_ground, 1e-5) << k;
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 2), factor * s_building, 1e-5) << k;
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 4), factor * 4.0, 1e-5) << k;
+  }
+  // k = 24 (z = 2.45): past the layer.
+  for (int l = 0; l < 5; ++l) EXPECT_EQ(costs.Cost({5, 4, 24}, l), 0.0f) << l;
+  options.class_offset_sigmas = -1;
+  std::string why;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("class_offset_sigmas = -1"), std::string::npos) << why;
 }
 
 TEST(DataTerms, SkyOnlyAddsFreeSpaceEvidence) {
