@@ -6,9 +6,14 @@
 //
 // Counters: rays_per_s (pixels of all views per second), voxel_updates_per_s
 // (voxel-view pairs whose voxel projects into the view, per second: the work
-// of the inner loop), views_per_s. Open3D is not a dependency of semrec; when
-// it is absent (the usual case) no comparison with it is made.
+// of the inner loop), views_per_s. Open3D is not a dependency of semrec: when
+// CMake finds it (Debian's libopen3d-dev, optional, benchmarks only),
+// BM_Open3dTsdf integrates the same frames with Open3D's
+// ScalableTSDFVolume::Integrate (depth maps read from the same EXR files in the
+// timed loop, as semrec's terms read them) and reports semrec's speed-up over
+// it (semrec_tsdf_x, semrec_semantic_x: Open3D's time / semrec's, one run each).
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
@@ -20,7 +25,17 @@
 #include "dataterms/voxel_projection.h"
 #include "engine/core/log.h"
 #include "engine/dataset/load_dataset.h"
+#include "engine/image/map_io.h"
 #include "engine/synth/synth.h"
+
+#ifdef SEMREC_HAVE_OPEN3D
+#include <chrono>
+
+#include <open3d/camera/PinholeCameraIntrinsic.h>
+#include <open3d/geometry/Image.h>
+#include <open3d/geometry/RGBDImage.h>
+#include <open3d/pipelines/integration/ScalableTSDFVolume.h>
+#endif
 
 namespace semrec {
 namespace {
@@ -96,6 +111,57 @@ void BM_Tsdf(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(IntegrateTsdf(dataset, spec, options));
   Report(state, dataset, spec);
 }
+
+#ifdef SEMREC_HAVE_OPEN3D
+// Open3D's scalable TSDF over all views: the same truncation (3 voxels) and
+// voxel size as semrec's TSDF term; colour off (semrec fuses no colour).
+void IntegrateWithOpen3d(const Dataset& dataset, double voxel_m) {
+  namespace o3d = open3d;
+  DataTermOptions options;
+  o3d::pipelines::integration::ScalableTSDFVolume volume(
+      voxel_m, options.tsdf_truncation_voxels * voxel_m,
+      o3d::pipelines::integration::TSDFVolumeColorType::NoColor);
+  for (const View& view : dataset.views) {
+    const Camera& cam = dataset.CameraOf(view);
+    const FloatImage depth = ReadDepthMap(view.depth_path);
+    o3d::geometry::RGBDImage rgbd;
+    rgbd.depth_.Prepare(cam.width, cam.height, 1, 4);
+    std::memcpy(rgbd.depth_.data_.data(), depth.data.data(), depth.data.size() * sizeof(float));
+    rgbd.color_.Prepare(cam.width, cam.height, 1, 4);  // grey, unused without colour
+    const o3d::camera::PinholeCameraIntrinsic intrinsic(cam.width, cam.height, cam.PinholeK());
+    Eigen::Matrix4d extrinsic = Eigen::Matrix4d::Identity();
+    extrinsic.topLeftCorner<3, 3>() = view.cam_from_world.RotationMatrix();
+    extrinsic.topRightCorner<3, 1>() = view.cam_from_world.translation;
+    volume.Integrate(rgbd, intrinsic, extrinsic);
+  }
+  benchmark::DoNotOptimize(volume.volume_units_.size());
+}
+
+template <typename Fn>
+double SecondsOf(Fn&& fn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fn();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void BM_Open3dTsdf(benchmark::State& state) {
+  const Dataset& dataset = DemoDataset();
+  const double voxel_m = state.range(0) / 100.0;
+  const GridSpec spec = GridFor(dataset, voxel_m);
+  for (auto _ : state) IntegrateWithOpen3d(dataset, voxel_m);
+  const double open3d_s = SecondsOf([&] { IntegrateWithOpen3d(dataset, voxel_m); });
+  DataTermOptions tsdf;
+  tsdf.kind = DataTermKind::kTsdf;
+  const double tsdf_s = SecondsOf([&] { benchmark::DoNotOptimize(IntegrateTsdf(dataset, spec, tsdf)); });
+  DataTermOptions semantic;
+  const double semantic_s =
+      SecondsOf([&] { benchmark::DoNotOptimize(AccumulateUnaries(dataset, spec, semantic)); });
+  state.counters["semrec_tsdf_x"] = open3d_s / tsdf_s;
+  state.counters["semrec_semantic_x"] = open3d_s / semantic_s;
+  Report(state, dataset, spec);
+}
+BENCHMARK(BM_Open3dTsdf)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+#endif
 
 BENCHMARK_CAPTURE(BM_Unaries, tvflux, DataTermKind::kTvFlux)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Unaries, semantic, DataTermKind::kSemantic)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
