@@ -235,6 +235,31 @@ TEST_F(BenchTest, PathsAreRelativeToTheSuiteFile) {
   EXPECT_EQ(suite.configurations[0].reconstruct.grid.voxel_size_m, 2.0);
 }
 
+TEST_F(BenchTest, ClassLayerKeysReachTheDataTermOptions) {
+  json s = TinySuite();
+  s["configurations"][1]["class_offset_sigmas"] = 1.5;
+  s["configurations"][1]["free_class_cost_mix"] = 0.25;
+  s["configurations"][1]["class_precision_weighting"] = false;
+  const BenchSuite suite = ParseBenchSuite(s, dir_ / "suite.json");
+  const DataTermOptions& set = suite.configurations[1].reconstruct.dataterm;
+  EXPECT_EQ(set.class_offset_sigmas, 1.5);
+  EXPECT_EQ(set.free_class_cost_mix, 0.25);
+  EXPECT_FALSE(set.class_precision_weighting);
+  // The other configuration keeps the defaults.
+  const DataTermOptions defaults;
+  const DataTermOptions& other = suite.configurations[0].reconstruct.dataterm;
+  EXPECT_EQ(other.class_offset_sigmas, defaults.class_offset_sigmas);
+  EXPECT_EQ(other.free_class_cost_mix, defaults.free_class_cost_mix);
+  EXPECT_EQ(other.class_precision_weighting, defaults.class_precision_weighting);
+  s["configurations"][1]["free_class_cost_mix"] = 2.0;
+  try {
+    ParseBenchSuite(s, dir_ / "suite.json");
+    ADD_FAILURE() << "mix 2 accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("free_class_cost_mix"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BenchTable, BoldsTheBestValuePerSceneAndColumn) {
   auto pair = [](const std::string& scene, const std::string& config, double f, double t) {
     return json{{"scene", scene}, {"configuration", config}, {"status", "done"},
