@@ -18,39 +18,77 @@ float UnaryVolume::Cost(const Eigen::Vector3i& ijk, int label) const {
   return costs[(static_cast<size_t>(b) * num_labels + label) * kDataBlockVoxels + v];
 }
 
-bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_size_m,
-                  const DataTermOptions& options, int num_labels, float* out, size_t stride) {
-  const double d = ev.depth[pixel];
-  if (d <= 0) {
+namespace {
+
+// What one pixel's measurement says along its ray, in camera depth: the
+// thresholds and weights of AddViewCosts, which depend on the pixel only, so
+// the accumulation computes them once per pixel instead of once per voxel.
+struct PixelRule {
+  double depth = 0;        // d (0 = none)
+  bool weighted = false;   // d > 0 and a weight w > 0: the band and layer apply
+  double band_front = 0;   // d − δ(d)
+  double band_back = 0;    // d + δ(d)
+  double class_begin = 0;  // the class layer (class_begin, class_end]
+  double class_end = 0;
+  float free_reward = 0;   // free_space_weight · w
+  float band_cost = 0;     // β · w
+  float class_factor = 0;  // class_weight · w · π(d)
+};
+
+PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
+                        const DataTermOptions& options) {
+  PixelRule r;
+  r.depth = ev.depth[pixel];
+  const double w = ev.weight[pixel];
+  if (r.depth <= 0 || w <= 0) return r;
+  r.weighted = true;
+  const double d = r.depth;
+  const double band = options.BandM(d, voxel_size_m);
+  r.band_front = d - band;
+  r.band_back = d + band;
+  r.class_begin = d + options.ClassOffsetM(d, voxel_size_m);
+  r.class_end = r.class_begin + options.class_depth_voxels * voxel_size_m;
+  r.free_reward = static_cast<float>(options.free_space_weight * w);
+  r.band_cost = static_cast<float>(options.beta * w);
+  r.class_factor =
+      static_cast<float>(options.class_weight * w * options.ClassPrecisionWeight(d, voxel_size_m));
+  return r;
+}
+
+bool AddPixelCosts(const ViewEvidence& ev, const PixelRule& r, int pixel, double z_m,
+                   int num_labels, float* out, size_t stride) {
+  if (r.depth <= 0) {
     // No depth: only sky says something, and it says "free" along the whole ray.
     if (ev.sky_cost.empty() || ev.sky_cost[pixel] == 0.0f) return false;
     out[0] += ev.sky_cost[pixel];
     return true;
   }
-  const double w = ev.weight[pixel];
-  if (w <= 0) return false;
-  const double band = options.BandM(d, voxel_size_m);
-  if (z_m < d - band) {
-    out[0] -= static_cast<float>(options.free_space_weight * w);
+  if (!r.weighted) return false;  // weight 0: the pixel says nothing
+  if (z_m < r.band_front) {
+    out[0] -= r.free_reward;
     return true;
   }
   bool said = false;
-  if (z_m <= d + band) {
+  if (z_m <= r.band_back) {
     // TV-Flux band: occupied is penalised in front of the surface, rewarded behind.
-    const float band_cost = static_cast<float>((z_m < d ? 1.0 : -1.0) * options.beta * w);
+    const float band_cost = z_m < r.depth ? r.band_cost : -r.band_cost;
     for (int l = 1; l < num_labels; ++l) out[l * stride] += band_cost;
     said = true;
   }
-  const double class_begin = d + options.ClassOffsetM(d, voxel_size_m);
-  if (ev.has_classes() && z_m > class_begin &&
-      z_m <= class_begin + options.class_depth_voxels * voxel_size_m) {
-    const float cw = static_cast<float>(options.class_weight * w *
-                                        options.ClassPrecisionWeight(d, voxel_size_m));
+  if (ev.has_classes() && z_m > r.class_begin && z_m <= r.class_end) {
     const float* sigma = &ev.class_cost[static_cast<size_t>(pixel) * ev.num_labels];
-    for (int l = 0; l < num_labels; ++l) out[l * stride] += cw * sigma[l];
+    for (int l = 0; l < num_labels; ++l) out[l * stride] += r.class_factor * sigma[l];
     said = true;
   }
   return said;
+}
+
+}  // namespace
+
+bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_size_m,
+                  const DataTermOptions& options, int num_labels, float* out, size_t stride) {
+  return AddPixelCosts(ev, MakePixelRule(ev, pixel, voxel_size_m, options), pixel, z_m,
+                       num_labels, out, stride);
 }
 
 UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
@@ -74,6 +112,9 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
     const ViewEvidence ev = PrepareViewEvidence(dataset, view, options);
     out.stats += ev.stats;
     const Camera& camera = dataset.CameraOf(view);
+    std::vector<PixelRule> rules(ev.depth.size());
+    for (size_t p = 0; p < rules.size(); ++p)
+      rules[p] = MakePixelRule(ev, static_cast<int>(p), spec.voxel_size_m, options);
     tbb::parallel_for(tbb::blocked_range<int>(0, out.layout.num_blocks()),
                       [&](const tbb::blocked_range<int>& range) {
       for (int b = range.begin(); b < range.end(); ++b) {
@@ -81,8 +122,7 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
         std::uint8_t* seen = &out.observed[static_cast<size_t>(b) * kDataBlockVoxels];
         ForEachVoxelInView(out.layout, b, camera, view.cam_from_world,
                            [&](int v, double z, int pixel) {
-          if (AddViewCosts(ev, pixel, z, spec.voxel_size_m, options, n, block + v,
-                           kDataBlockVoxels))
+          if (AddPixelCosts(ev, rules[pixel], pixel, z, n, block + v, kDataBlockVoxels))
             seen[v] = 1;
         });
       }
