@@ -79,17 +79,24 @@ double VoxelUpdates(const Dataset& dataset, const GridSpec& spec) {
   return updates;
 }
 
-void Report(benchmark::State& state, const Dataset& dataset, const GridSpec& spec) {
+// rays_per_s and views_per_s: the same for any integrator of these frames.
+void ReportRays(benchmark::State& state, const Dataset& dataset) {
   double pixels = 0;
   for (const View& view : dataset.views) {
     const Camera& c = dataset.CameraOf(view);
     pixels += static_cast<double>(c.width) * c.height;
   }
   const double runs = static_cast<double>(state.iterations());
-  state.counters["voxels"] = static_cast<double>(spec.num_voxels());
   state.counters["views_per_s"] =
       benchmark::Counter(runs * dataset.views.size(), benchmark::Counter::kIsRate);
   state.counters["rays_per_s"] = benchmark::Counter(runs * pixels, benchmark::Counter::kIsRate);
+}
+
+// Plus the grid's size and semrec's voxel-view pairs per second.
+void Report(benchmark::State& state, const Dataset& dataset, const GridSpec& spec) {
+  ReportRays(state, dataset);
+  const double runs = static_cast<double>(state.iterations());
+  state.counters["voxels"] = static_cast<double>(spec.num_voxels());
   state.counters["voxel_updates_per_s"] =
       benchmark::Counter(runs * VoxelUpdates(dataset, spec), benchmark::Counter::kIsRate);
 }
@@ -158,7 +165,7 @@ void BM_Open3dTsdf(benchmark::State& state) {
       SecondsOf([&] { benchmark::DoNotOptimize(AccumulateUnaries(dataset, spec, semantic)); });
   state.counters["semrec_tsdf_x"] = open3d_s / tsdf_s;
   state.counters["semrec_semantic_x"] = open3d_s / semantic_s;
-  Report(state, dataset, spec);
+  ReportRays(state, dataset);  // semrec's voxel-view pairs are not Open3D's work
 }
 BENCHMARK(BM_Open3dTsdf)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
 #endif
