@@ -11,7 +11,8 @@
 // external mapping, or to sky ("sky" by default); ignored classes are dropped
 // and the rest renormalized. p_label = Σ of its channels' probabilities;
 // σ_i = min(−log p_i, clamp) for occupied labels i ≥ 1, and σ_0 (free space)
-// is the mean of the σ_i, so class costs do not bias occupied against free.
+// = min_i σ_i + free_class_cost_mix · (mean_i σ_i − min_i σ_i): any mix above 0
+// makes the class layer favour occupied over free behind the surface.
 // A pixel whose most likely class is sky gets sky_cost = γ·min(0, σ_sky −
 // min_{i≠sky} σ_i) (≤ 0), applied to free space along its whole ray.
 #pragma once
