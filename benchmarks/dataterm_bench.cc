@@ -12,12 +12,15 @@
 // ScalableTSDFVolume::Integrate (depth maps read from the same EXR files in the
 // timed loop, as semrec's terms read them) and reports semrec's speed-up over
 // it (semrec_tsdf_x, semrec_semantic_x: Open3D's time / semrec's, one run each).
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 
 #include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include "dataterms/tsdf.h"
@@ -109,6 +112,29 @@ void BM_Unaries(benchmark::State& state, DataTermKind kind) {
   for (auto _ : state) benchmark::DoNotOptimize(AccumulateUnaries(dataset, spec, options));
   Report(state, dataset, spec);
 }
+
+// The floor under every term: projecting the grid's voxels into every view
+// and nothing else (one thread per block range, as the terms run).
+void BM_ProjectOnly(benchmark::State& state) {
+  const Dataset& dataset = DemoDataset();
+  const GridSpec spec = GridFor(dataset, state.range(0) / 100.0);
+  const BlockLayout layout(spec);
+  std::vector<ViewProjector> views;
+  for (const View& view : dataset.views) views.emplace_back(dataset.CameraOf(view), view.cam_from_world);
+  for (auto _ : state) {
+    std::atomic<long> pairs{0};
+    tbb::parallel_for(tbb::blocked_range<int>(0, layout.num_blocks()), [&](const tbb::blocked_range<int>& r) {
+      long local = 0;
+      for (int b = r.begin(); b < r.end(); ++b)
+        for (const ViewProjector& view : views)
+          ForEachVoxelInView(layout, b, view, [&](int, double z, int pixel) { local += pixel + (z > 0); });
+      pairs += local;
+    });
+    benchmark::DoNotOptimize(pairs.load());
+  }
+  Report(state, dataset, spec);
+}
+BENCHMARK(BM_ProjectOnly)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Tsdf(benchmark::State& state) {
   const Dataset& dataset = DemoDataset();

@@ -9,6 +9,11 @@
 //       if (layout.Inside(b, v)) { Eigen::Vector3i ijk = layout.Voxel(b, v); ... }
 #pragma once
 
+#include <cstddef>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,6 +21,46 @@
 #include "engine/volume/grid_spec.h"
 
 namespace semrec {
+
+// A std::allocator whose value-initialization is default-initialization:
+// BlockFloats(n) is not zero-filled, so that the accumulation's parallel block
+// loop writes (and first-touches) each block's values itself, cache-hot,
+// instead of one thread zeroing hundreds of MiB beforehand. Arrays of 32 MiB
+// and more are 2 MiB-aligned and, on Linux, asked for transparent huge pages
+// (where the system leaves that to madvise, as Debian does): one page fault
+// per 2 MiB instead of per 4 KiB.
+void* AllocateLargeArray(std::size_t bytes);
+void FreeLargeArray(void* p) noexcept;
+inline constexpr std::size_t kLargeArrayBytes = std::size_t{32} << 20;
+
+template <typename T>
+struct DefaultInitAllocator : std::allocator<T> {
+  using value_type = T;
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <typename U>
+  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    if (n * sizeof(T) < kLargeArrayBytes) return std::allocator<T>::allocate(n);
+    return static_cast<T*>(AllocateLargeArray(n * sizeof(T)));
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n * sizeof(T) < kLargeArrayBytes) return std::allocator<T>::deallocate(p, n);
+    FreeLargeArray(p);
+  }
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+using BlockFloats = std::vector<float, DefaultInitAllocator<float>>;
 
 inline constexpr int kDataBlockDim = 8;
 inline constexpr int kDataBlockVoxels = kDataBlockDim * kDataBlockDim * kDataBlockDim;
@@ -37,6 +82,10 @@ class BlockLayout {
   bool Inside(int b, int v) const { return spec_.Contains(Voxel(b, v)); }
   // Block index and local index of a voxel inside spec.dims.
   std::pair<int, int> Locate(const Eigen::Vector3i& ijk) const;
+  // All block indices in Morton (Z-curve) order of their coordinates: a
+  // contiguous range of it is a compact cluster of blocks, whose rays into a
+  // view hit the same pixels, so a task walking it finds them in cache.
+  std::vector<int> MortonOrder() const;
 
  private:
   GridSpec spec_;

@@ -65,6 +65,8 @@ bool DataTermOptions::Check(std::string* why) const {
     return fail("free_class_cost_mix", free_class_cost_mix, "in [0, 1]");
   if (!positive(class_cost_clamp)) return fail("class_cost_clamp", class_cost_clamp, "> 0");
   if (!positive(max_depth_m)) return fail("max_depth_m", max_depth_m, "> 0");
+  if (!positive(evidence_budget_mib))
+    return fail("evidence_budget_mib", evidence_budget_mib, "> 0");
   if (!positive(tsdf_truncation_voxels))
     return fail("tsdf_truncation_voxels", tsdf_truncation_voxels, "> 0");
   return true;
@@ -87,6 +89,7 @@ nlohmann::json DataTermOptions::ToJson() const {
           {"class_cost_clamp", class_cost_clamp},
           {"max_depth_m", max_depth_m},
           {"use_confidence", use_confidence},
+          {"evidence_budget_mib", evidence_budget_mib},
           {"tsdf_truncation_voxels", tsdf_truncation_voxels},
           {"tsdf_space_carving", tsdf_space_carving}};
 }

@@ -82,6 +82,12 @@ struct DataTermOptions {
   double max_depth_m = 1000.0;
   // Weight pixels by the depth confidence map when the view has one.
   bool use_confidence = true;
+  // Memory for the evidence of the views accumulated together, MiB (> 0):
+  // consecutive views whose per-pixel evidence fits are loaded (in parallel)
+  // and each block visits them at once, so the cost arrays pass through the
+  // cache once per batch instead of once per view. At least one view per
+  // batch; the result does not depend on it (docs/dataterms.md, "Accumulation").
+  double evidence_budget_mib = 512.0;
   // TSDF only: truncation distance in voxels (> 0).
   double tsdf_truncation_voxels = 3.0;
   // TSDF only: VDBFusion's space carving: voxels between the camera and the

@@ -5,6 +5,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "dataterms/view_batches.h"
 #include "dataterms/voxel_projection.h"
 #include "engine/core/errors.h"
 
@@ -19,41 +20,73 @@ TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
   out.layout = BlockLayout(spec);
   out.truncation_m = options.tsdf_truncation_voxels * spec.voxel_size_m;
   const size_t voxels = static_cast<size_t>(out.layout.num_blocks()) * kDataBlockVoxels;
-  out.tsdf.assign(voxels, 1.0f);
-  out.weight.assign(voxels, 0.0f);
+  // Initialized block by block in the first batch's parallel loop (or here
+  // when there are no views).
+  out.tsdf.resize(voxels);
+  out.weight.resize(voxels);
+  if (dataset.views.empty()) {
+    std::fill(out.tsdf.begin(), out.tsdf.end(), 1.0f);
+    std::fill(out.weight.begin(), out.weight.end(), 0.0f);
+  }
   DataTermOptions depth_only = options;
   depth_only.kind = DataTermKind::kTvFlux;  // no score maps needed
   const double mu = out.truncation_m;
   const bool carve = options.tsdf_space_carving;
   out.space_carving = carve;
+  // Per pixel while a batch is loaded: depth and weight, plus the transient
+  // ViewEvidence they are taken from.
+  struct DepthView {
+    std::vector<float> depth, weight;
+  };
+  const size_t bytes_per_pixel = 4 * sizeof(float);
+  const std::vector<int> order = out.layout.MortonOrder();
   const int total = static_cast<int>(dataset.views.size());
-  for (int vi = 0; vi < total; ++vi) {
-    const View& view = dataset.views[vi];
-    const ViewEvidence ev = PrepareViewEvidence(dataset, view, depth_only);
-    out.stats += ev.stats;
-    const Camera& camera = dataset.CameraOf(view);
+  for (int first = 0; first < total;) {
+    const int last = BatchEnd(dataset, first, bytes_per_pixel, options.evidence_budget_mib);
+    std::vector<DepthView> batch(static_cast<size_t>(last - first));
+    std::vector<ViewEvidenceStats> stats(batch.size());
+    ForEachViewInParallel(first, last, [&](int vi) {
+      ViewEvidence ev = PrepareViewEvidence(dataset, dataset.views[vi], depth_only);
+      stats[vi - first] = ev.stats;
+      batch[vi - first] = {std::move(ev.depth), std::move(ev.weight)};
+    });
+    std::vector<ViewProjector> projectors;
+    for (int vi = first; vi < last; ++vi) {
+      out.stats += stats[vi - first];
+      projectors.emplace_back(dataset.CameraOf(dataset.views[vi]), dataset.views[vi].cam_from_world);
+    }
     tbb::parallel_for(tbb::blocked_range<int>(0, out.layout.num_blocks()),
                       [&](const tbb::blocked_range<int>& range) {
-      for (int b = range.begin(); b < range.end(); ++b) {
+      for (int i = range.begin(); i < range.end(); ++i) {
+        const int b = order[i];
         float* t = &out.tsdf[static_cast<size_t>(b) * kDataBlockVoxels];
         float* w = &out.weight[static_cast<size_t>(b) * kDataBlockVoxels];
-        ForEachVoxelInView(out.layout, b, camera, view.cam_from_world,
-                           [&](int v, double z, int pixel) {
-          const double d = ev.depth[pixel];
-          const double wp = ev.weight[pixel];
-          if (d <= 0 || wp <= 0) return;
-          const double sdf = d - z;
-          // Space carving (VDBFusion): everything between the camera and the
-          // band is observed free space, integrated as +1.
-          if (sdf < -mu || (sdf > mu && !carve)) return;
-          const double value = std::clamp(sdf / mu, -1.0, 1.0);
-          const double w_new = w[v] + wp;
-          t[v] = static_cast<float>((t[v] * w[v] + value * wp) / w_new);
-          w[v] = static_cast<float>(w_new);
-        });
+        if (first == 0) {
+          std::fill(t, t + kDataBlockVoxels, 1.0f);
+          std::fill(w, w + kDataBlockVoxels, 0.0f);
+        }
+        for (size_t k = 0; k < batch.size(); ++k) {
+          const float* depth = batch[k].depth.data();
+          const float* weight = batch[k].weight.data();
+          ForEachVoxelInView(out.layout, b, projectors[k], [&](int v, double z, int pixel) {
+            const double d = depth[pixel];
+            const double wp = weight[pixel];
+            if (d <= 0 || wp <= 0) return;
+            const double sdf = d - z;
+            // Space carving (VDBFusion): everything between the camera and the
+            // band is observed free space, integrated as +1.
+            if (sdf < -mu || (sdf > mu && !carve)) return;
+            const double value = std::clamp(sdf / mu, -1.0, 1.0);
+            const double w_new = w[v] + wp;
+            t[v] = static_cast<float>((t[v] * w[v] + value * wp) / w_new);
+            w[v] = static_cast<float>(w_new);
+          });
+        }
       }
     });
-    if (progress) progress(vi + 1, total);
+    if (progress)
+      for (int vi = first; vi < last; ++vi) progress(vi + 1, total);
+    first = last;
   }
   return out;
 }

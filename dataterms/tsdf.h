@@ -23,8 +23,8 @@ namespace semrec {
 struct TsdfVolume {
   BlockLayout layout;
   double truncation_m = 0;
-  std::vector<float> tsdf;    // b * kDataBlockVoxels + v, in [−1, 1]; 1 where unobserved
-  std::vector<float> weight;  // same layout; 0 = unobserved
+  BlockFloats tsdf;    // b * kDataBlockVoxels + v, in [−1, 1]; 1 where unobserved
+  BlockFloats weight;  // same layout; 0 = unobserved
   bool space_carving = false;  // integrated with DataTermOptions::tsdf_space_carving
   ViewEvidenceStats stats;
 };

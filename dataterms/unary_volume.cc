@@ -7,6 +7,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "dataterms/view_batches.h"
 #include "dataterms/voxel_projection.h"
 #include "engine/core/errors.h"
 
@@ -20,75 +21,226 @@ float UnaryVolume::Cost(const Eigen::Vector3i& ijk, int label) const {
 
 namespace {
 
-// What one pixel's measurement says along its ray, in camera depth: the
-// thresholds and weights of AddViewCosts, which depend on the pixel only, so
-// the accumulation computes them once per pixel instead of once per voxel.
+// What one pixel's measurement says along its ray, as thresholds on the
+// camera depth z that the inner loop compares against: computed once per
+// pixel and view (they depend on the pixel only), 32 bytes so that a block's
+// footprint in the image stays in cache. A pixel that says nothing gets
+// thresholds no z passes; a sky pixel without depth puts its whole ray in
+// front of the band.
 struct PixelRule {
-  double depth = 0;        // d (0 = none)
-  bool weighted = false;   // d > 0 and a weight w > 0: the band and layer apply
-  double band_front = 0;   // d − δ(d)
-  double band_back = 0;    // d + δ(d)
-  double class_begin = 0;  // the class layer (class_begin, class_end]
-  double class_end = 0;
-  float free_reward = 0;   // free_space_weight · w
-  float band_cost = 0;     // β · w
-  float class_factor = 0;  // class_weight · w · π(d)
+  float depth = 0;                       // d: the band's sign flips here
+  float band_front = -INFINITY;          // z < band_front: free_cost to free space
+  float band_back = -INFINITY;           // band: [band_front, band_back]
+  float class_begin = INFINITY;          // class layer: (class_begin, class_end]
+  float class_end = -INFINITY;
+  float free_cost = 0;                   // −free_space_weight · w, or the sky cost
+  float band_cost = 0;                   // β · w
+  float reach = -INFINITY;               // the deepest z the pixel says anything about
 };
 
+// The rule of one pixel and, when the view has classes, its class costs
+// scaled by class_weight · w · π(d) into class_out[0..num_labels).
 PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
-                        const DataTermOptions& options) {
+                        const DataTermOptions& options, float* class_out) {
   PixelRule r;
-  r.depth = ev.depth[pixel];
+  const double d = ev.depth[pixel];
   const double w = ev.weight[pixel];
-  if (r.depth <= 0 || w <= 0) return r;
-  r.weighted = true;
-  const double d = r.depth;
+  if (d <= 0) {
+    // No depth: only sky says something, and it says "free" along the whole ray.
+    if (!ev.sky_cost.empty() && ev.sky_cost[pixel] != 0.0f) {
+      r.band_front = INFINITY;
+      r.reach = INFINITY;
+      r.free_cost = ev.sky_cost[pixel];
+    }
+    return r;
+  }
+  if (w <= 0) return r;  // weight 0: the pixel says nothing
   const double band = options.BandM(d, voxel_size_m);
-  r.band_front = d - band;
-  r.band_back = d + band;
-  r.class_begin = d + options.ClassOffsetM(d, voxel_size_m);
-  r.class_end = r.class_begin + options.class_depth_voxels * voxel_size_m;
-  r.free_reward = static_cast<float>(options.free_space_weight * w);
+  r.depth = static_cast<float>(d);
+  r.band_front = static_cast<float>(d - band);
+  r.band_back = static_cast<float>(d + band);
+  r.free_cost = -static_cast<float>(options.free_space_weight * w);
   r.band_cost = static_cast<float>(options.beta * w);
-  r.class_factor =
-      static_cast<float>(options.class_weight * w * options.ClassPrecisionWeight(d, voxel_size_m));
+  r.reach = r.band_back;
+  if (ev.has_classes()) {
+    const double begin = d + options.ClassOffsetM(d, voxel_size_m);
+    r.class_begin = static_cast<float>(begin);
+    r.class_end = static_cast<float>(begin + options.class_depth_voxels * voxel_size_m);
+    const float factor = static_cast<float>(options.class_weight * w *
+                                            options.ClassPrecisionWeight(d, voxel_size_m));
+    const float* sigma = &ev.class_cost[static_cast<size_t>(pixel) * ev.num_labels];
+    for (int l = 0; l < ev.num_labels; ++l) class_out[l] = factor * sigma[l];
+    r.reach = std::max(r.reach, r.class_end);
+  }
   return r;
 }
 
-bool AddPixelCosts(const ViewEvidence& ev, const PixelRule& r, int pixel, double z_m,
-                   int num_labels, float* out, size_t stride) {
-  if (r.depth <= 0) {
-    // No depth: only sky says something, and it says "free" along the whole ray.
-    if (ev.sky_cost.empty() || ev.sky_cost[pixel] == 0.0f) return false;
-    out[0] += ev.sky_cost[pixel];
-    return true;
-  }
-  if (!r.weighted) return false;  // weight 0: the pixel says nothing
-  if (z_m < r.band_front) {
-    out[0] -= r.free_reward;
+// Adds the pixel's costs at depth z to out[l * stride]; false when the pixel
+// says nothing there. `classes` holds the scaled class costs (unused when the
+// rule has no class layer).
+inline bool AddRuleCosts(const PixelRule& r, const float* classes, float z, int num_labels,
+                         float* out, size_t stride) {
+  if (z < r.band_front) {
+    out[0] += r.free_cost;
     return true;
   }
   bool said = false;
-  if (z_m <= r.band_back) {
+  if (z <= r.band_back) {
     // TV-Flux band: occupied is penalised in front of the surface, rewarded behind.
-    const float band_cost = z_m < r.depth ? r.band_cost : -r.band_cost;
+    const float band_cost = z < r.depth ? r.band_cost : -r.band_cost;
     for (int l = 1; l < num_labels; ++l) out[l * stride] += band_cost;
     said = true;
   }
-  if (ev.has_classes() && z_m > r.class_begin && z_m <= r.class_end) {
-    const float* sigma = &ev.class_cost[static_cast<size_t>(pixel) * ev.num_labels];
-    for (int l = 0; l < num_labels; ++l) out[l * stride] += r.class_factor * sigma[l];
+  if (z > r.class_begin && z <= r.class_end) {
+    for (int l = 0; l < num_labels; ++l) out[l * stride] += classes[l];
     said = true;
   }
   return said;
+}
+
+// What the rules of a kTile × kTile pixel tile have in common, so that a
+// block can be settled for a view without visiting its voxels: wholly in
+// front of every band it sees, it only collects free-space costs, and wholly
+// behind everything it sees, nothing.
+constexpr int kTile = 8;
+struct TileSummary {
+  float min_front = INFINITY;  // smallest band_front of the tile's pixels
+  float max_reach = -INFINITY; // largest reach
+  float free_cost = 0;         // the free cost of every pixel, when uniform
+  bool uniform = true;         // every pixel has a depth and this same free cost
+};
+
+// One view of a batch in the form the inner loop reads.
+struct PreparedView {
+  std::vector<PixelRule> rules;  // per pixel
+  std::vector<float> classes;    // per pixel, num_labels scaled class costs; empty without
+  std::vector<TileSummary> tiles;  // tiles_x · tiles_y, row-major
+  int width = 0, tiles_x = 0, tiles_y = 0;
+  ViewEvidenceStats stats;
+};
+
+void SummarizeTiles(int width, int height, PreparedView* view) {
+  view->width = width;
+  view->tiles_x = (width + kTile - 1) / kTile;
+  view->tiles_y = (height + kTile - 1) / kTile;
+  view->tiles.assign(static_cast<size_t>(view->tiles_x) * view->tiles_y, TileSummary{});
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const PixelRule& r = view->rules[static_cast<size_t>(y) * width + x];
+      TileSummary& t = view->tiles[static_cast<size_t>(y / kTile) * view->tiles_x + x / kTile];
+      const bool first = x % kTile == 0 && y % kTile == 0;
+      if (first) t.free_cost = r.free_cost;
+      t.min_front = std::min(t.min_front, r.band_front);
+      t.max_reach = std::max(t.max_reach, r.reach);
+      // A depth pixel has a finite band front; sky (+inf) and silent (−inf) pixels do not.
+      t.uniform = t.uniform && std::isfinite(r.band_front) && r.free_cost == t.free_cost;
+    }
+}
+
+// What view k says about block b as a whole, when that can be told from the
+// tiles its voxels fall in.
+// kFreeOnly: every voxel projects inside the image, in front of the band of a
+// pixel with the tile's uniform free cost; kFrontOnly: every voxel that
+// projects inside is in front of its pixel's band (free cost per pixel).
+enum class BlockCase { kVoxels, kNothing, kFreeOnly, kFrontOnly };
+
+BlockCase Classify(const BlockFootprint& f, const PreparedView& view, int height,
+                   float* free_cost) {
+  if (!f.bounded) return BlockCase::kVoxels;
+  // Margins cover the per-voxel arithmetic (incremental steps, float depth).
+  constexpr double kPixelEps = 1e-4;
+  const double z_eps = 1e-4 + 1e-6 * f.max_z;
+  const double width = view.width;
+  if (f.max_u < 0 || f.max_v < 0 || f.min_u >= width || f.min_v >= height)
+    return BlockCase::kNothing;
+  const int x0 = static_cast<int>(std::clamp(std::floor(f.min_u - kPixelEps), 0.0, width - 1));
+  const int x1 = static_cast<int>(std::clamp(std::floor(f.max_u + kPixelEps), 0.0, width - 1));
+  const int y0 = static_cast<int>(std::clamp(std::floor(f.min_v - kPixelEps), 0.0, height - 1.0));
+  const int y1 = static_cast<int>(std::clamp(std::floor(f.max_v + kPixelEps), 0.0, height - 1.0));
+  float min_front = INFINITY, max_reach = -INFINITY;
+  bool uniform = true;
+  const float first = view.tiles[static_cast<size_t>(y0 / kTile) * view.tiles_x + x0 / kTile].free_cost;
+  for (int ty = y0 / kTile; ty <= y1 / kTile; ++ty)
+    for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx) {
+      const TileSummary& t = view.tiles[static_cast<size_t>(ty) * view.tiles_x + tx];
+      min_front = std::min(min_front, t.min_front);
+      max_reach = std::max(max_reach, t.max_reach);
+      uniform = uniform && t.uniform && t.free_cost == first;
+    }
+  if (f.min_z > max_reach + z_eps) return BlockCase::kNothing;
+  const bool inside = f.min_u >= kPixelEps && f.min_v >= kPixelEps &&
+                      f.max_u < width - kPixelEps && f.max_v < height - kPixelEps;
+  if (f.max_z < min_front - z_eps) {
+    if (!inside || !uniform) return BlockCase::kFrontOnly;
+    *free_cost = first;
+    return BlockCase::kFreeOnly;
+  }
+  return BlockCase::kVoxels;
+}
+
+PreparedView PrepareView(const Dataset& dataset, const View& view, double voxel_size_m,
+                         const DataTermOptions& options) {
+  const ViewEvidence ev = PrepareViewEvidence(dataset, view, options);
+  PreparedView out;
+  out.stats = ev.stats;
+  const size_t pixels = ev.depth.size();
+  out.rules.resize(pixels);
+  if (ev.has_classes()) out.classes.assign(pixels * ev.num_labels, 0.0f);
+  for (size_t p = 0; p < pixels; ++p)
+    out.rules[p] = MakePixelRule(ev, static_cast<int>(p), voxel_size_m, options,
+                                 out.classes.empty() ? nullptr : &out.classes[p * ev.num_labels]);
+  SummarizeTiles(ev.width, ev.height, &out);
+  return out;
+}
+
+// Adds one view's costs to the voxels of `box` in block b (costs at
+// block[l * kDataBlockVoxels + v]): settled as a whole from the tiles when
+// the box's footprint allows it, else voxel by voxel. Every path adds what
+// the voxel loop would add, voxel for voxel, so the sums do not depend on
+// which one ran. (Settling the octants of unsettled blocks too was measured
+// slower: most stay unsettled and their footprints cost 8 projections each.)
+void AddBoxCosts(const BlockLayout& layout, int b, const VoxelBox& box, const ViewProjector& proj,
+                 const PreparedView& view, int n, float* block, std::uint8_t* seen) {
+  float free_cost = 0;
+  const BlockCase settled = Classify(FootprintOf(layout, b, box, proj), view, proj.height, &free_cost);
+  const PixelRule* rules = view.rules.data();
+  switch (settled) {
+    case BlockCase::kNothing:
+      return;
+    case BlockCase::kFreeOnly:
+      for (int z = box.lo.z(); z < box.hi.z(); ++z)
+        for (int y = box.lo.y(); y < box.hi.y(); ++y) {
+          const int v0 = (z * kDataBlockDim + y) * kDataBlockDim;
+          for (int x = box.lo.x(); x < box.hi.x(); ++x) {
+            block[v0 + x] += free_cost;
+            seen[v0 + x] = 1;
+          }
+        }
+      return;
+    case BlockCase::kFrontOnly:
+      ForEachVoxelInBox(layout, b, box, proj, [&](int v, double, int pixel) {
+        block[v] += rules[pixel].free_cost;
+        seen[v] = 1;
+      });
+      return;
+    case BlockCase::kVoxels:
+      break;
+  }
+  const float* classes = view.classes.empty() ? nullptr : view.classes.data();
+  ForEachVoxelInBox(layout, b, box, proj, [&](int v, double z, int pixel) {
+    const float* c = classes ? classes + static_cast<size_t>(pixel) * n : nullptr;
+    if (AddRuleCosts(rules[pixel], c, static_cast<float>(z), n, block + v, kDataBlockVoxels))
+      seen[v] = 1;
+  });
 }
 
 }  // namespace
 
 bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_size_m,
                   const DataTermOptions& options, int num_labels, float* out, size_t stride) {
-  return AddPixelCosts(ev, MakePixelRule(ev, pixel, voxel_size_m, options), pixel, z_m,
-                       num_labels, out, stride);
+  std::vector<float> classes(static_cast<size_t>(std::max(ev.num_labels, num_labels)), 0.0f);
+  const PixelRule r = MakePixelRule(ev, pixel, voxel_size_m, options, classes.data());
+  return AddRuleCosts(r, classes.data(), static_cast<float>(z_m), num_labels, out, stride);
 }
 
 UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
@@ -100,34 +252,49 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
     throw ValueError("AccumulateUnaries: the TSDF term is not a unary cost (use IntegrateTsdf)");
   UnaryVolume out;
   out.layout = BlockLayout(spec);
-  out.num_labels = options.kind == DataTermKind::kTvFlux ? 2 : dataset.labels.size();
+  const bool semantic = options.kind == DataTermKind::kSemantic;
+  out.num_labels = semantic ? dataset.labels.size() : 2;
   const int n = out.num_labels;
   const size_t blocks = static_cast<size_t>(out.layout.num_blocks());
-  out.costs.assign(blocks * n * kDataBlockVoxels, 0.0f);
+  // Zeroed block by block in the first batch's parallel loop (or here when
+  // there are no views).
+  out.costs.resize(blocks * n * kDataBlockVoxels);
+  if (dataset.views.empty()) std::fill(out.costs.begin(), out.costs.end(), 0.0f);
   out.observed.assign(blocks * kDataBlockVoxels, 0);
 
+  // Evidence per pixel while a batch is loaded: the rule, the scaled class
+  // costs and, transiently, the ViewEvidence it is made from.
+  const size_t bytes_per_pixel =
+      sizeof(PixelRule) + (semantic ? 2 * n * sizeof(float) : 0) + 4 * sizeof(float);
+  const std::vector<int> order = out.layout.MortonOrder();
   const int total = static_cast<int>(dataset.views.size());
-  for (int vi = 0; vi < total; ++vi) {
-    const View& view = dataset.views[vi];
-    const ViewEvidence ev = PrepareViewEvidence(dataset, view, options);
-    out.stats += ev.stats;
-    const Camera& camera = dataset.CameraOf(view);
-    std::vector<PixelRule> rules(ev.depth.size());
-    for (size_t p = 0; p < rules.size(); ++p)
-      rules[p] = MakePixelRule(ev, static_cast<int>(p), spec.voxel_size_m, options);
+  for (int first = 0; first < total;) {
+    const int last = BatchEnd(dataset, first, bytes_per_pixel, options.evidence_budget_mib);
+    std::vector<PreparedView> batch(static_cast<size_t>(last - first));
+    ForEachViewInParallel(first, last, [&](int vi) {
+      batch[vi - first] = PrepareView(dataset, dataset.views[vi], spec.voxel_size_m, options);
+    });
+    std::vector<ViewProjector> projectors;
+    for (int vi = first; vi < last; ++vi) {
+      out.stats += batch[vi - first].stats;
+      projectors.emplace_back(dataset.CameraOf(dataset.views[vi]), dataset.views[vi].cam_from_world);
+    }
     tbb::parallel_for(tbb::blocked_range<int>(0, out.layout.num_blocks()),
                       [&](const tbb::blocked_range<int>& range) {
-      for (int b = range.begin(); b < range.end(); ++b) {
+      for (int i = range.begin(); i < range.end(); ++i) {
+        const int b = order[i];
         float* block = &out.costs[static_cast<size_t>(b) * n * kDataBlockVoxels];
+        if (first == 0) std::fill(block, block + static_cast<size_t>(n) * kDataBlockVoxels, 0.0f);
         std::uint8_t* seen = &out.observed[static_cast<size_t>(b) * kDataBlockVoxels];
-        ForEachVoxelInView(out.layout, b, camera, view.cam_from_world,
-                           [&](int v, double z, int pixel) {
-          if (AddPixelCosts(ev, rules[pixel], pixel, z, n, block + v, kDataBlockVoxels))
-            seen[v] = 1;
-        });
+        for (size_t k = 0; k < batch.size(); ++k)
+          if (BlockMayBeVisible(out.layout, b, projectors[k]))
+            AddBoxCosts(out.layout, b, BlockBox(out.layout, b), projectors[k], batch[k], n, block,
+                        seen);
       }
     });
-    if (progress) progress(vi + 1, total);
+    if (progress)
+      for (int vi = first; vi < last; ++vi) progress(vi + 1, total);
+    first = last;
   }
   return out;
 }

@@ -7,10 +7,12 @@
 //   float rho = costs.Cost({10, 4, 3}, /*label=*/2);
 //   SEMREC_LOG_INFO("{} valid depths, {} sky pixels", costs.stats.valid_depth, costs.stats.sky);
 //
-// Views are processed one after the other (one view's maps in memory at a
-// time); within a view, TBB runs over blocks and each block is written by one
-// task only, so every voxel sums its views in dataset order: the result is
-// the same, bit for bit, for any thread count.
+// Views are processed in batches that fit DataTermOptions::evidence_budget_mib
+// (view_batches.h); TBB runs over blocks, each written by one task, and a block
+// visits the batch's views in dataset order, so every voxel sums its views in
+// dataset order: the result is the same, bit for bit, for any thread count and
+// any budget. docs/dataterms.md, "Accumulation", says how blocks are settled
+// without visiting their voxels where the views allow it.
 #pragma once
 
 #include <functional>
@@ -26,7 +28,7 @@ namespace semrec {
 struct UnaryVolume {
   BlockLayout layout;
   int num_labels = 0;       // 2 for TV-Flux (free, occupied); L + 1 for semantic
-  std::vector<float> costs;  // (b * num_labels + label) * kDataBlockVoxels + v
+  BlockFloats costs;         // (b * num_labels + label) * kDataBlockVoxels + v
   std::vector<std::uint8_t> observed;  // b * kDataBlockVoxels + v: some view constrained it
   ViewEvidenceStats stats;   // summed over views
 

@@ -60,6 +60,9 @@ void CheckSize(const FloatImage& map, const Camera& cam, const std::filesystem::
                                  map.width, map.height, cam.width, cam.height));
 }
 
+// Per pixel: channel probabilities summed per label, renormalized, σ = −log p
+// clamped. In float (logf): the costs are stored as float anyway, and the
+// double logarithm was most of the time spent preparing a view.
 void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_map, int num_labels,
                     const DataTermOptions& options, const std::filesystem::path& path,
                     ViewEvidence* ev) {
@@ -67,13 +70,17 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
   ev->class_cost.assign(pixels * num_labels, 0.0f);
   ev->sky_cost.assign(pixels, 0.0f);
   const int channels = scores.channels();
-  std::vector<double> p(num_labels);
-  const double clamp = options.class_cost_clamp;
+  std::vector<float> p(num_labels);
+  const float clamp = static_cast<float>(options.class_cost_clamp);
+  const float mix = static_cast<float>(options.free_class_cost_mix);
+  const float sky_weight = static_cast<float>(options.sky_weight);
+  const auto cost = [clamp](float q) { return q > 0 ? std::min(-std::log(q), clamp) : clamp; };
   for (size_t i = 0; i < pixels; ++i) {
-    std::fill(p.begin(), p.end(), 0.0);
-    double sky = 0.0, total = 0.0;
+    std::fill(p.begin(), p.end(), 0.0f);
+    float sky = 0.0f, total = 0.0f;
+    const float* in = &scores.data[i * channels];
     for (int c = 0; c < channels; ++c) {
-      const float v = scores.data[i * channels + c];
+      const float v = in[c];
       if (!std::isfinite(v) || v < 0) {
         throw ValueError(fmt::format("{}: pixel ({}, {}) channel '{}' = {} is not a probability",
                                      path.string(), i % ev->width, i / ev->width,
@@ -90,26 +97,24 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
     }
     float* sigma = &ev->class_cost[i * num_labels];
     if (total <= 0) continue;  // all mass on ignored classes: no class evidence
-    double sum_occupied = 0.0, min_occupied = std::numeric_limits<double>::infinity();
-    double best_occupied_p = 0.0;
+    const float inv_total = 1.0f / total;
+    float sum_occupied = 0.0f, min_occupied = std::numeric_limits<float>::infinity();
+    float best_occupied_p = 0.0f;
     for (int l = 1; l < num_labels; ++l) {
-      const double pl = p[l] / total;
-      const double s = pl > 0 ? std::min(-std::log(pl), clamp) : clamp;
-      sigma[l] = static_cast<float>(s);
+      const float pl = p[l] * inv_total;
+      const float s = cost(pl);
+      sigma[l] = s;
       sum_occupied += s;
       min_occupied = std::min(min_occupied, s);
       best_occupied_p = std::max(best_occupied_p, pl);
     }
     if (num_labels > 1) {
-      const double mean = sum_occupied / (num_labels - 1);
-      sigma[0] = static_cast<float>(min_occupied +
-                                    options.free_class_cost_mix * (mean - min_occupied));
+      const float mean = sum_occupied / static_cast<float>(num_labels - 1);
+      sigma[0] = min_occupied + mix * (mean - min_occupied);
     }
-    const double p_sky = sky / total;
+    const float p_sky = sky * inv_total;
     if (p_sky > best_occupied_p) {
-      const double sigma_sky = p_sky > 0 ? std::min(-std::log(p_sky), clamp) : clamp;
-      ev->sky_cost[i] =
-          static_cast<float>(options.sky_weight * std::min(0.0, sigma_sky - min_occupied));
+      ev->sky_cost[i] = sky_weight * std::min(0.0f, cost(p_sky) - min_occupied);
       ++ev->stats.sky;
     }
   }
@@ -133,7 +138,7 @@ ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
   CheckSize(depth, cam, view.depth_path);
   ev.depth = std::move(depth.data);
   for (float& d : ev.depth) {
-    if (d <= 0) {
+    if (!(d > 0)) {  // 0 (the map readers reject NaN and negatives)
       ++ev.stats.missing_depth;
       d = 0;
     } else if (d > options.max_depth_m) {

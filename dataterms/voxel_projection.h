@@ -5,13 +5,15 @@
 // and the index y·width + x of the pixel it falls in. Blocks that cannot be
 // seen are skipped after testing their corners (BlockMayBeVisible).
 //
-//   ForEachVoxelInView(layout, b, camera, cam_from_world, [&](int v, double z, int pixel) {
+//   const ViewProjector view(camera, cam_from_world);    // once per view
+//   ForEachVoxelInView(layout, b, view, [&](int v, double z, int pixel) {
 //     if (depth[pixel] > 0 && std::abs(z - depth[pixel]) < band) ...
 //   });
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -21,26 +23,45 @@
 
 namespace semrec {
 
+// What the loop needs of a view, computed once per view rather than once per
+// block: the pose as a matrix and, for pinhole cameras, K·R so that a voxel's
+// homogeneous pixel coordinates advance by a constant step along each axis.
+struct ViewProjector {
+  ViewProjector(const Camera& camera, const Rigid3d& cam_from_world)
+      : camera(&camera),
+        rotation(cam_from_world.RotationMatrix()),
+        translation(cam_from_world.translation),
+        k(camera.PinholeK()),
+        pinhole(!camera.HasDistortion()),
+        width(camera.width),
+        height(camera.height) {}
+  const Camera* camera;
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation;
+  Eigen::Matrix3d k;
+  bool pinhole;
+  int width, height;
+};
+
 // False when no part of block b can project into the image: all corners
 // behind the camera, or (all in front) their pinhole projections all on one
 // side of the image, with a margin of 10% of the image size for distortion.
-inline bool BlockMayBeVisible(const BlockLayout& layout, int b, const Camera& camera,
-                              const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation) {
+inline bool BlockMayBeVisible(const BlockLayout& layout, int b, const ViewProjector& view) {
   const GridSpec& spec = layout.spec();
-  const Eigen::Vector3d lo = spec.IndexToWorld(
-      (kDataBlockDim * layout.coord(b)).cast<double>() - Eigen::Vector3d::Constant(0.5));
+  const Eigen::Vector3d lo =
+      spec.origin_m + spec.voxel_size_m * ((kDataBlockDim * layout.coord(b)).cast<double>() -
+                                           Eigen::Vector3d::Constant(0.5));
   const double edge = kDataBlockDim * spec.voxel_size_m;
-  const Eigen::Matrix3d k = camera.PinholeK();
   double min_u = INFINITY, max_u = -INFINITY, min_v = INFINITY, max_v = -INFINITY;
   int in_front = 0;
   for (int c = 0; c < 8; ++c) {
     const Eigen::Vector3d corner =
         lo + edge * Eigen::Vector3d((c & 1) ? 1 : 0, (c & 2) ? 1 : 0, (c & 4) ? 1 : 0);
-    const Eigen::Vector3d p = rotation * corner + translation;
+    const Eigen::Vector3d p = view.rotation * corner + view.translation;
     if (p.z() <= 1e-9) continue;
     ++in_front;
-    const double u = k(0, 0) * p.x() / p.z() + k(0, 2);
-    const double v = k(1, 1) * p.y() / p.z() + k(1, 2);
+    const double u = view.k(0, 0) * p.x() / p.z() + view.k(0, 2);
+    const double v = view.k(1, 1) * p.y() / p.z() + view.k(1, 2);
     min_u = std::min(min_u, u);
     max_u = std::max(max_u, u);
     min_v = std::min(min_v, v);
@@ -48,46 +69,120 @@ inline bool BlockMayBeVisible(const BlockLayout& layout, int b, const Camera& ca
   }
   if (in_front == 0) return false;
   if (in_front < 8) return true;  // straddles the camera plane: cannot bound it cheaply
-  const double mu = 0.1 * camera.width, mv = 0.1 * camera.height;
-  return max_u >= -mu && min_u <= camera.width + mu && max_v >= -mv && min_v <= camera.height + mv;
+  const double mu = 0.1 * view.width, mv = 0.1 * view.height;
+  return max_u >= -mu && min_u <= view.width + mu && max_v >= -mv && min_v <= view.height + mv;
 }
 
-template <typename Fn>
-void ForEachVoxelInView(const BlockLayout& layout, int b, const Camera& camera,
-                        const Rigid3d& cam_from_world, Fn&& fn) {
-  const Eigen::Matrix3d rotation = cam_from_world.RotationMatrix();
-  const Eigen::Vector3d& translation = cam_from_world.translation;
-  if (!BlockMayBeVisible(layout, b, camera, rotation, translation)) return;
+// A box of a block's voxels, local coordinates [lo, hi) (x, y, z), already
+// clipped to the grid.
+struct VoxelBox {
+  Eigen::Vector3i lo = Eigen::Vector3i::Zero();
+  Eigen::Vector3i hi = Eigen::Vector3i::Constant(kDataBlockDim);
+  bool empty() const { return (hi.array() <= lo.array()).any(); }
+};
+
+// The voxels of block b inside the grid.
+inline VoxelBox BlockBox(const BlockLayout& layout, int b) {
+  VoxelBox box;
+  box.hi = (layout.spec().dims - kDataBlockDim * layout.coord(b))
+               .cwiseMin(Eigen::Vector3i::Constant(kDataBlockDim));
+  return box;
+}
+
+// Where the voxel centres of a box land in a pinhole view: since they lie in
+// the convex hull of the box's corner centres and a pinhole projects convex
+// sets in front of the camera to convex sets, the corner centres bound the
+// pixel coordinates and (z being affine) the depths of all of them.
+// `bounded` is false for cameras with distortion or boxes not wholly in
+// front of the camera: then nothing is known.
+struct BlockFootprint {
+  bool bounded = false;
+  double min_u = 0, max_u = 0, min_v = 0, max_v = 0;  // pixel coordinates
+  double min_z = 0, max_z = 0;                        // camera depth, metres
+};
+
+inline BlockFootprint FootprintOf(const BlockLayout& layout, int b, const VoxelBox& box,
+                                  const ViewProjector& view) {
+  BlockFootprint f;
+  if (!view.pinhole || box.empty()) return f;
   const GridSpec& spec = layout.spec();
   const Eigen::Vector3i base = kDataBlockDim * layout.coord(b);
-  const Eigen::Vector3d step_x = rotation.col(0) * spec.voxel_size_m;
-  const bool pinhole = !camera.HasDistortion();
-  const Eigen::Matrix3d k = camera.PinholeK();
-  int v = 0;
-  for (int z = 0; z < kDataBlockDim; ++z) {
-    for (int y = 0; y < kDataBlockDim; ++y, v += kDataBlockDim) {
-      const Eigen::Vector3i row(base.x(), base.y() + y, base.z() + z);
-      if (row.y() >= spec.dims.y() || row.z() >= spec.dims.z()) continue;
-      // Camera coordinates advance by a constant step along x.
-      Eigen::Vector3d p = rotation * spec.VoxelCenter(row) + translation;
-      const int nx = std::min(kDataBlockDim, spec.dims.x() - base.x());
-      for (int x = 0; x < nx; ++x, p += step_x) {
-        if (p.z() <= 0) continue;
+  const Eigen::Vector3i lo = base + box.lo, last = base + box.hi - Eigen::Vector3i::Ones();
+  f.min_u = f.min_v = f.min_z = INFINITY;
+  f.max_u = f.max_v = f.max_z = -INFINITY;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3i ijk((c & 1) ? last.x() : lo.x(), (c & 2) ? last.y() : lo.y(),
+                              (c & 4) ? last.z() : lo.z());
+    const Eigen::Vector3d p =
+        view.rotation * (spec.origin_m + spec.voxel_size_m * ijk.cast<double>()) + view.translation;
+    if (p.z() <= 1e-9) return BlockFootprint{};
+    const Eigen::Vector3d q = view.k * p;
+    f.min_u = std::min(f.min_u, q.x() / q.z());
+    f.max_u = std::max(f.max_u, q.x() / q.z());
+    f.min_v = std::min(f.min_v, q.y() / q.z());
+    f.max_v = std::max(f.max_v, q.y() / q.z());
+    f.min_z = std::min(f.min_z, p.z());
+    f.max_z = std::max(f.max_z, p.z());
+  }
+  f.bounded = true;
+  return f;
+}
+
+// The voxel loop over a box of block b, without the visibility test.
+template <typename Fn>
+void ForEachVoxelInBox(const BlockLayout& layout, int b, const VoxelBox& box,
+                       const ViewProjector& view, Fn&& fn) {
+  const GridSpec& spec = layout.spec();
+  const Eigen::Vector3i first = kDataBlockDim * layout.coord(b) + box.lo;
+  // Camera coordinates of the box's first voxel centre and their steps per
+  // voxel along x, y, z; for pinhole cameras the same in K-space, where
+  // (u, v) = (q_x / q_z, q_y / q_z) and q_z is the depth.
+  const Eigen::Vector3d p0 =
+      view.rotation * (spec.origin_m + spec.voxel_size_m * first.cast<double>()) + view.translation;
+  const Eigen::Matrix3d step = view.rotation * spec.voxel_size_m;
+  const Eigen::Matrix3d& m = view.k;
+  const bool pinhole = view.pinhole;
+  const Eigen::Vector3d q0 = pinhole ? Eigen::Vector3d(m * p0) : p0;
+  const Eigen::Matrix3d q_step = pinhole ? Eigen::Matrix3d(m * step) : step;
+  const double width = view.width, height = view.height;
+  const int stride = view.width;
+  const double dx = q_step(0, 0), dy = q_step(1, 0), dz = q_step(2, 0);
+  for (int z = box.lo.z(); z < box.hi.z(); ++z) {
+    for (int y = box.lo.y(); y < box.hi.y(); ++y) {
+      const Eigen::Vector3d row =
+          q0 + q_step.col(1) * (y - box.lo.y()) + q_step.col(2) * (z - box.lo.z());
+      double qx = row.x(), qy = row.y(), qz = row.z();
+      const int v0 = (z * kDataBlockDim + y) * kDataBlockDim;
+      for (int x = box.lo.x(); x < box.hi.x(); ++x, qx += dx, qy += dy, qz += dz) {
+        if (qz <= 0) continue;
         double u, w;
         if (pinhole) {
-          u = k(0, 0) * p.x() / p.z() + k(0, 2);
-          w = k(1, 1) * p.y() / p.z() + k(1, 2);
+          const double inv = 1.0 / qz;
+          u = qx * inv;
+          w = qy * inv;
         } else {
-          const Eigen::Vector2d px = camera.Project(p);
+          const Eigen::Vector2d px = view.camera->Project(Eigen::Vector3d(qx, qy, qz));
           u = px.x();
           w = px.y();
         }
-        if (!(u >= 0 && w >= 0 && u < camera.width && w < camera.height)) continue;
-        const int pixel = static_cast<int>(w) * camera.width + static_cast<int>(u);
-        fn(v + x, p.z(), pixel);
+        if (!(u >= 0 && w >= 0 && u < width && w < height)) continue;
+        fn(v0 + x, qz, static_cast<int>(w) * stride + static_cast<int>(u));
       }
     }
   }
+}
+
+template <typename Fn>
+void ForEachVoxelInView(const BlockLayout& layout, int b, const ViewProjector& view, Fn&& fn) {
+  if (!BlockMayBeVisible(layout, b, view)) return;
+  ForEachVoxelInBox(layout, b, BlockBox(layout, b), view, std::forward<Fn>(fn));
+}
+
+// The same for one-off callers (tests, benchmarks' counters).
+template <typename Fn>
+void ForEachVoxelInView(const BlockLayout& layout, int b, const Camera& camera,
+                        const Rigid3d& cam_from_world, Fn&& fn) {
+  ForEachVoxelInView(layout, b, ViewProjector(camera, cam_from_world), std::forward<Fn>(fn));
 }
 
 }  // namespace semrec

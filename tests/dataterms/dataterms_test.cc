@@ -1,6 +1,7 @@
 // Data terms against hand-computed costs on single rays and a plane.
 #include <cmath>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -288,6 +289,110 @@ TEST(DataTerms, SameCostsForAnyThreadCount) {
   }
   EXPECT_EQ(one.costs, two.costs);
   EXPECT_EQ(one.observed, two.observed);
+}
+
+// A view of PlaneScene's camera turned by `yaw_rad` about y and moved by `t`,
+// seeing its own fronto-parallel plane at `plane_z` (the scene need not be
+// consistent for the accumulation to be checked).
+void AddTurnedView(PlaneScene* scene, double yaw_rad, const Eigen::Vector3d& t, float plane_z) {
+  View view = scene->dataset.views[0];
+  const int k = static_cast<int>(scene->dataset.views.size());
+  view.image_id = k + 1;
+  view.name = fmt::format("v{}.png", k);
+  view.cam_from_world =
+      Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitY())), t);
+  view.depth_path = scene->dir / fmt::format("v{}.depth.exr", k);
+  const Camera& cam = scene->dataset.cameras.at(1);
+  FloatImage depth(cam.width, cam.height, {"Z"}, plane_z);
+  depth.at(1, 1) = 0.0f;  // a hole: sky or nothing
+  WriteDepthMap(view.depth_path, depth);
+  scene->dataset.views.push_back(view);
+}
+
+TEST(DataTerms, ManyViewsMatchAVoxelByVoxelReference) {
+  // The blocked, batched accumulation against the plainest second
+  // implementation: every voxel centre projected with Camera::Project into
+  // every view, its pixel's costs added with AddViewCosts in view order.
+  PlaneScene scene(2.0);
+  scene.AddScores({0.3f, 0.3f, 0.2f, 0.1f, 0.1f});
+  AddTurnedView(&scene, 0.2, {0.1, 0.0, 0.2}, 1.7f);
+  AddTurnedView(&scene, -0.3, {-0.2, 0.1, 0.4}, 2.3f);
+  for (size_t k = 1; k < scene.dataset.views.size(); ++k)
+    scene.dataset.views[k].scores_path = scene.dataset.views[0].scores_path;
+  scene.spec.dims = {20, 16, 40};
+  scene.spec.origin_m = {-0.95, -0.75, 0.05};
+  DataTermOptions options;
+  const int n = scene.dataset.labels.size();
+  const std::vector<ViewEvidence> evidence = {
+      PrepareViewEvidence(scene.dataset, scene.dataset.views[0], options),
+      PrepareViewEvidence(scene.dataset, scene.dataset.views[1], options),
+      PrepareViewEvidence(scene.dataset, scene.dataset.views[2], options)};
+  const Camera& cam = scene.dataset.cameras.at(1);
+  for (const double budget_mib : {1e-6, 512.0}) {  // one view per batch, all views at once
+    options.evidence_budget_mib = budget_mib;
+    const UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+    int voxels = 0, equal = 0, observed = 0;
+    for (int k = 0; k < scene.spec.dims.z(); ++k)
+      for (int j = 0; j < scene.spec.dims.y(); ++j)
+        for (int i = 0; i < scene.spec.dims.x(); ++i) {
+          std::vector<float> expected(n, 0.0f);
+          bool said = false;
+          for (size_t vi = 0; vi < evidence.size(); ++vi) {
+            const Eigen::Vector3d p =
+                scene.dataset.views[vi].cam_from_world * scene.spec.VoxelCenter({i, j, k});
+            if (p.z() <= 0) continue;
+            const Eigen::Vector2d px = cam.Project(p);
+            if (!(px.x() >= 0 && px.y() >= 0 && px.x() < cam.width && px.y() < cam.height))
+              continue;
+            const int pixel = static_cast<int>(px.y()) * cam.width + static_cast<int>(px.x());
+            said |= AddViewCosts(evidence[vi], pixel, p.z(), scene.spec.voxel_size_m, options, n,
+                                 expected.data(), 1);
+          }
+          bool same = said == (costs.observed[costs.layout.Locate({i, j, k}).first *
+                                                  kDataBlockVoxels +
+                                              costs.layout.Locate({i, j, k}).second] != 0);
+          for (int l = 0; l < n; ++l)
+            same = same && std::abs(costs.Cost({i, j, k}, l) - expected[l]) <= 1e-5f;
+          ++voxels;
+          equal += same;
+          observed += said;
+        }
+    // Pixel and band edges are decided in different arithmetic (K-space steps
+    // vs Camera::Project per voxel, float vs double depth): allow a few
+    // voxels on an edge to differ, no more.
+    EXPECT_GT(observed, voxels / 2) << budget_mib;
+    EXPECT_GE(equal, voxels - voxels / 200) << budget_mib << ": " << voxels - equal << " differ";
+  }
+}
+
+TEST(DataTerms, BatchesAndThreadsDoNotChangeTheSums) {
+  PlaneScene scene(2.0);
+  scene.AddScores({0.2f, 0.3f, 0.3f, 0.1f, 0.1f});
+  for (int k = 0; k < 4; ++k) AddTurnedView(&scene, 0.1 * k, {0.05 * k, 0, 0.1 * k}, 1.8f + 0.1f * k);
+  for (size_t k = 1; k < scene.dataset.views.size(); ++k)
+    scene.dataset.views[k].scores_path = scene.dataset.views[0].scores_path;
+  scene.spec.dims = {30, 30, 40};
+  scene.spec.origin_m = {-1.5, -1.5, 0.05};
+  for (const DataTermKind kind : {DataTermKind::kSemantic, DataTermKind::kTvFlux}) {
+    DataTermOptions options;
+    options.kind = kind;
+    UnaryVolume all = AccumulateUnaries(scene.dataset, scene.spec, options);
+    options.evidence_budget_mib = 1e-6;  // one view per batch
+    UnaryVolume single;
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      single = AccumulateUnaries(scene.dataset, scene.spec, options);
+    }
+    EXPECT_EQ(all.costs, single.costs);
+    EXPECT_EQ(all.observed, single.observed);
+  }
+  DataTermOptions tsdf;
+  tsdf.kind = DataTermKind::kTsdf;
+  const TsdfVolume all = IntegrateTsdf(scene.dataset, scene.spec, tsdf);
+  tsdf.evidence_budget_mib = 1e-6;
+  const TsdfVolume single = IntegrateTsdf(scene.dataset, scene.spec, tsdf);
+  EXPECT_EQ(all.tsdf, single.tsdf);
+  EXPECT_EQ(all.weight, single.weight);
 }
 
 TEST(DataTerms, BadMapsFailNamingTheFile) {
