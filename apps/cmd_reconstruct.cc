@@ -176,8 +176,10 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--band", p.dataterm.band_voxels, "Band half-width δ in voxels")
       ->capture_default_str();
   sub->add_option("--depth-sigma", p.dataterm.depth_sigma_per_m2,
-                  "Depth noise sigma(d) = s * d^2, s in 1/m; the band follows it")
-      ->capture_default_str();
+                  "Depth noise sigma(d) = s * d^2, s in 1/m; the band follows it (photos with "
+                  "unknown scale: off unless given, then in the scene's units)")
+      ->capture_default_str()
+      ->each([opts](const std::string&) { opts->photos.depth_sigma_in_scene_units = true; });
   sub->add_option("--band-sigmas", p.dataterm.band_sigmas, "Band half-width in units of sigma(d)")
       ->capture_default_str();
   sub->add_flag("!--no-tsdf-carving", p.dataterm.tsdf_space_carving,

@@ -109,11 +109,25 @@ void RemoveMaps(const fs::path& dataset_dir) {
   }
 }
 
+// The format the workspace's poses came from, as its dataset.json keeps it
+// (ReadSemrecDataset reports "semrec" for every workspace); "" when absent.
+std::string PoseFormatOf(const fs::path& dataset_dir) {
+  const fs::path file = dataset_dir / std::string(kSemrecDatasetFile);
+  const json j = json::parse(ReadFileToString(file), nullptr, /*allow_exceptions=*/false);
+  if (j.is_object() && j.contains("source_format") && j["source_format"].is_string())
+    return j["source_format"].get<std::string>();
+  return "";
+}
+
 void CheckCancel(const std::atomic<bool>* flag, const char* stage) {
   if (flag && flag->load()) throw CancelledError(fmt::format("cancelled before stage '{}'", stage));
 }
 
 }  // namespace
+
+bool PosesAreMetric(std::string_view pose_format, double scale_m_per_unit) {
+  return pose_format == "strecha" || pose_format == "middlebury" || scale_m_per_unit != 1.0;
+}
 
 bool PhotoReconstructOptions::Check(std::string* why) const {
   auto fail = [&](std::string m) {
@@ -270,14 +284,23 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
   }
 
   result.dataset = ReadSemrecDataset(ws.dataset_dir());
-  json fusion_sig = o.fusion.ToJson();
+  ReconstructOptions fusion_options = o.fusion;
+  const std::string pose_format = PoseFormatOf(ws.dataset_dir());
+  if (!o.depth_sigma_in_scene_units && !PosesAreMetric(pose_format, result.dataset.scale_m_per_unit) &&
+      fusion_options.dataterm.depth_sigma_per_m2 > 0) {
+    SEMREC_LOG_INFO("fusion: the scale of the poses ({}) is unknown: depth noise model off, band in voxels "
+                    "(--depth-sigma applies one in the scene's units)",
+                    pose_format.empty() ? "?" : pose_format);
+    fusion_options.dataterm.depth_sigma_per_m2 = 0;
+  }
+  json fusion_sig = fusion_options.ToJson();
   const fs::path summary_file = ws.model_dir() / "summary.json";
   if (ws.StageDone("fusion", fusion_sig) && fs::exists(summary_file)) {
     seconds["fusion"] = "cached";
   } else {
     CheckCancel(o.cancel_flag, "fusion");
     ws.ForgetFrom("fusion");
-    ReconstructOptions fusion = o.fusion;
+    ReconstructOptions fusion = fusion_options;
     // Resume the solver only from a checkpoint made with these very options.
     const fs::path started = ws.model_dir() / "fusion_options.json";
     const fs::path checkpoint = ws.model_dir() / "checkpoint.solver";

@@ -55,6 +55,13 @@ struct PhotoReconstructOptions {
   ScoreOptions scores;
   // The fusion (data term, prior, grid, solver, outputs).
   ReconstructOptions fusion;
+  // The fusion's depth noise model σ(d) = fusion.dataterm.depth_sigma_per_m2 · d²
+  // is in metres. false: it is applied only when the poses are metric (Strecha
+  // or Middlebury cameras, or a scale from scene options or the camera
+  // height); in SfM's arbitrary units it would be in the wrong units, so the
+  // band and class weights stay in voxels (σ = 0). true: apply it as given
+  // (the user's model in the scene's own units; `--depth-sigma` sets this).
+  bool depth_sigma_in_scene_units = false;
   // Set to stop cleanly between views / solver iterations (CancelledError).
   const std::atomic<bool>* cancel_flag = nullptr;
 
@@ -85,5 +92,12 @@ ReconstructInput DetectReconstructInput(const std::filesystem::path& path);
 // CancelledError when cancelled. On any failure the finished stages stay
 // recorded and the failed one is not: rerunning continues from it.
 PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options);
+
+// True when the views' world unit is the metre: poses read from a metric
+// camera format (`pose_format` "strecha" or "middlebury", the source_format
+// the workspace's dataset.json keeps), or a scale other than 1 set by the
+// scene frame (given, or from the camera height). COLMAP's SfM units are
+// arbitrary.
+bool PosesAreMetric(std::string_view pose_format, double scale_m_per_unit);
 
 }  // namespace semrec

@@ -135,6 +135,17 @@ TEST(PhotoReconstruct, SemanticFusionWithoutScoresIsAnOptionError) {
   EXPECT_NE(why.find("--network"), std::string::npos) << why;
 }
 
+TEST(PhotoReconstruct, OnlyMetricPosesKeepTheDepthNoiseModel) {
+  // The rule of PhotoReconstructOptions::depth_sigma_in_scene_units: a
+  // noise model in metres needs poses in metres.
+  EXPECT_FALSE(PosesAreMetric("colmap-bin", 1.0));  // SfM: arbitrary units
+  EXPECT_FALSE(PosesAreMetric("colmap-text", 1.0));
+  EXPECT_FALSE(PosesAreMetric("", 1.0));
+  EXPECT_TRUE(PosesAreMetric("colmap-bin", 0.25));  // scale set by the scene frame
+  EXPECT_TRUE(PosesAreMetric("strecha", 1.0));
+  EXPECT_TRUE(PosesAreMetric("middlebury", 1.0));
+}
+
 TEST(PhotoReconstruct, DetectsWhatItWasGiven) {
   testing::ScratchDir dir;
   WritePhotos(dir / "photos", 2);
