@@ -3,6 +3,6 @@
 semrec_add_library(dataterms
   SOURCES block_volume.cc dataterm_options.cc tsdf.cc unary_volume.cc view_evidence.cc
   HEADERS block_volume.h dataterm_options.h tsdf.h unary_volume.h view_evidence.h
-          voxel_projection.h
+          view_batches.h voxel_projection.h
   PUBLIC_DEPS semrec::engine
   PRIVATE_DEPS TBB::tbb)
