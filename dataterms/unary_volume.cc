@@ -202,7 +202,11 @@ PreparedView PrepareView(const Dataset& dataset, const View& view, double voxel_
 void AddBoxCosts(const BlockLayout& layout, int b, const VoxelBox& box, const ViewProjector& proj,
                  const PreparedView& view, int n, float* block, std::uint8_t* seen) {
   float free_cost = 0;
-  const BlockCase settled = Classify(FootprintOf(layout, b, box, proj), view, proj.height, &free_cost);
+  const BlockFootprint footprint = FootprintOf(layout, b, box, proj);
+  // A bounded footprint already tells whether the box can be seen (Classify:
+  // kNothing when it lies beside the image); otherwise test the block's corners.
+  if (!footprint.bounded && !BlockMayBeVisible(layout, b, proj)) return;
+  const BlockCase settled = Classify(footprint, view, proj.height, &free_cost);
   const PixelRule* rules = view.rules.data();
   switch (settled) {
     case BlockCase::kNothing:
@@ -287,9 +291,7 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
         if (first == 0) std::fill(block, block + static_cast<size_t>(n) * kDataBlockVoxels, 0.0f);
         std::uint8_t* seen = &out.observed[static_cast<size_t>(b) * kDataBlockVoxels];
         for (size_t k = 0; k < batch.size(); ++k)
-          if (BlockMayBeVisible(out.layout, b, projectors[k]))
-            AddBoxCosts(out.layout, b, BlockBox(out.layout, b), projectors[k], batch[k], n, block,
-                        seen);
+          AddBoxCosts(out.layout, b, BlockBox(out.layout, b), projectors[k], batch[k], n, block, seen);
       }
     });
     if (progress)
