@@ -207,6 +207,10 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--free-space-weight", p.dataterm.free_space_weight,
                   "Reward of free space in front of the band, per view")
       ->capture_default_str();
+  sub->add_option("--evidence-budget", p.dataterm.evidence_budget_mib,
+                  "MiB of per-pixel evidence loaded at once by the data term (views per batch; "
+                  "the result does not depend on it)")
+      ->capture_default_str();
   sub->add_option("--iterations", p.solver.max_iterations, "Solver iteration limit")
       ->capture_default_str();
   sub->add_option("--gap-tolerance", p.solver.gap_tolerance, "Relative primal-dual gap to stop at")

@@ -267,6 +267,7 @@ void ReadReconstructKeys(Fields& f, BenchConfiguration* c) {
   f.Number("depth_sigma_per_m2", &r.dataterm.depth_sigma_per_m2);
   f.Number("band_sigmas", &r.dataterm.band_sigmas);
   f.Bool("tsdf_space_carving", &r.dataterm.tsdf_space_carving);
+  f.Number("evidence_budget_mib", &r.dataterm.evidence_budget_mib);
   f.Bool("ground_below_grid", &r.ground_below_grid);
   if (const json* v = f.Find("prior")) {
     if (v->is_string()) {

@@ -1,5 +1,6 @@
 // The global behaviour of the semrec binary: version, help, exit codes, and
 // options round-tripped through --write-config / --config.
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -33,6 +34,18 @@ TEST(Cli, BadCommandLinesFailWithAReason) {
   EXPECT_NE(out.find("threads"), std::string::npos) << out;
   EXPECT_NE(testing::RunCommand(Semrec() + " --log-level loud info x", &out), 0);
   EXPECT_NE(out.find("loud"), std::string::npos) << out;
+}
+
+TEST(Cli, ReconstructOptionsAreCheckedBeforeAnythingIsWritten) {
+  testing::ScratchDir dir;
+  std::string out;
+  const std::string target = (dir / "out").string();
+  EXPECT_NE(testing::RunCommand(Semrec() + " reconstruct " + (dir / "no_such_dataset").string() +
+                                    " --out " + target + " --evidence-budget 0",
+                                &out),
+            0);
+  EXPECT_NE(out.find("evidence_budget_mib = 0 must be > 0"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(target));
 }
 
 TEST(Cli, WriteConfigThenConfigGivesTheSameOptions) {

@@ -240,8 +240,10 @@ TEST_F(BenchTest, ClassLayerKeysReachTheDataTermOptions) {
   s["configurations"][1]["class_offset_sigmas"] = 1.5;
   s["configurations"][1]["free_class_cost_mix"] = 0.25;
   s["configurations"][1]["class_precision_weighting"] = false;
+  s["configurations"][1]["evidence_budget_mib"] = 64;
   const BenchSuite suite = ParseBenchSuite(s, dir_ / "suite.json");
   const DataTermOptions& set = suite.configurations[1].reconstruct.dataterm;
+  EXPECT_EQ(set.evidence_budget_mib, 64);
   EXPECT_EQ(set.class_offset_sigmas, 1.5);
   EXPECT_EQ(set.free_class_cost_mix, 0.25);
   EXPECT_FALSE(set.class_precision_weighting);
