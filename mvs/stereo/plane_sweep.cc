@@ -109,7 +109,12 @@ void SweepStrip(const SweepContext& ctx, int y0, int y1, float* out_depth, float
   std::fill(out_depth, out_depth + n_px, 0.0f);
   std::fill(out_conf, out_conf + n_px, 0.0f);
 
-  // Branch-free (vectorisable) update of the two lowest local minima.
+  // Update of the two lowest local minima without a branch per pixel. GCC 12
+  // leaves this and the cost loop below scalar ("control flow": the `&&`s and
+  // sqrt's errno); rewriting them with `&` and -fno-math-errno
+  // -fno-trapping-math vectorised the cost loop (2 lanes, the moments are
+  // interleaved) but left stereo_bench's frame time where it was (1.12 s vs
+  // 1.13 s, 18 Dec), so the plain form stays.
   auto wta_step = [&](int k, const float* c) {
     for (int i = 0; i < n_px; ++i) {
       const bool is_min = p1[i] < p2[i] && p1[i] <= c[i];  // local minimum at plane k - 1
