@@ -109,12 +109,9 @@ void SweepStrip(const SweepContext& ctx, int y0, int y1, float* out_depth, float
   std::fill(out_depth, out_depth + n_px, 0.0f);
   std::fill(out_conf, out_conf + n_px, 0.0f);
 
-  // Update of the two lowest local minima without a branch per pixel. GCC 12
-  // leaves this and the cost loop below scalar ("control flow": the `&&`s and
-  // sqrt's errno); rewriting them with `&` and -fno-math-errno
-  // -fno-trapping-math vectorised the cost loop (2 lanes, the moments are
-  // interleaved) but left stereo_bench's frame time where it was (1.12 s vs
-  // 1.13 s, 18 Dec), so the plain form stays.
+  // Update of the two lowest local minima without a branch per pixel (GCC 12
+  // leaves it scalar; written with `&` it vectorised but the frame took as
+  // long, 18 Dec, so the plain form stays).
   auto wta_step = [&](int k, const float* c) {
     for (int i = 0; i < n_px; ++i) {
       const bool is_min = p1[i] < p2[i] && p1[i] <= c[i];  // local minimum at plane k - 1
@@ -160,11 +157,12 @@ void SweepStrip(const SweepContext& ctx, int y0, int y1, float* out_depth, float
           for (int x = 0; x < w; ++x) {
             const float xf = static_cast<float>(x);
             const float uw = h0 * xf + hu, vw = h3 * xf + hv, ww = h6 * xf + hw;
-            const float m0 = mom[3 * x], m1w = mom[3 * x + 1], m2w = mom[3 * x + 2];
+            const float m0 = mom[x], m1w = mom[w + x], m2w = mom[2 * w + x];
             const float var_j = m1w - m0 * m0;
-            const bool ok = ww > 1e-9f && uw >= rf * ww && uw <= u_max * ww && vw >= rf * ww &&
-                            vw <= v_max * ww && var_j > stereo_detail::kMinVariance &&
-                            inv_std[x] != 0.0f;
+            // `&`, not `&&`: no control flow, so that the loop vectorises.
+            const bool ok = (ww > 1e-9f) & (uw >= rf * ww) & (uw <= u_max * ww) & (vw >= rf * ww) &
+                            (vw <= v_max * ww) & (var_j > stereo_detail::kMinVariance) &
+                            (inv_std[x] != 0.0f);
             const float z = (m2w - mean_i[x] * m0) * inv_std[x] /
                             std::sqrt(std::max(var_j, stereo_detail::kMinVariance));
             cost_row[x] = ok ? 1.0f - std::clamp(z, -1.0f, 1.0f) : kNoCost;

@@ -19,3 +19,8 @@ list(APPEND SEMREC_MVS_HEADERS
   stereo/stereo_io.h
   stereo/view_selection.h
   stereo/zncc.h)
+# The sweep's per-pixel cost loop is written branch-free for the vectoriser;
+# without these GCC keeps a branch around sqrt (errno) and leaves it scalar.
+# Results do not change (element-wise IEEE operations either way).
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/plane_sweep.cc
+                            PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

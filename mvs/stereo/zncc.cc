@@ -49,7 +49,7 @@ void WindowMoments(const cv::Mat& ref, const cv::Mat& other, int window_px, cv::
                    cv::Mat* moments) {
   const int rows = other.rows, cols = other.cols, r = window_px / 2, n3 = 3 * cols;
   products->create(other.size(), CV_32FC3);
-  moments->create(other.size(), CV_32FC3);
+  moments->create(rows, n3, CV_32F);  // planar per row: J | J² | IJ
   for (int y = 0; y < rows; ++y) {
     const float* i = ref.ptr<float>(y);
     const float* j = other.ptr<float>(y);
@@ -96,9 +96,9 @@ void WindowMoments(const cv::Mat& ref, const cv::Mat& other, int window_px, cv::
         s1 += padded[a + 1] - padded[b + 1];
         s2 += padded[a + 2] - padded[b + 2];
       }
-      out[3 * x] = s0 * scale;
-      out[3 * x + 1] = s1 * scale;
-      out[3 * x + 2] = s2 * scale;
+      out[x] = s0 * scale;
+      out[cols + x] = s1 * scale;
+      out[2 * cols + x] = s2 * scale;
     }
   }
 }
@@ -123,7 +123,7 @@ FloatImage ZnccMap(const FloatImage& a, const FloatImage& b, int window_px) {
     for (int x = 0; x < a.width; ++x)
       out.at(x, y) = stereo_detail::ZnccFromMoments(s.mean.at<float>(y, x),
                                                     s.inv_std.at<float>(y, x),
-                                                    moments.ptr<float>(y) + 3 * x);
+                                                    moments.ptr<float>(y) + x, a.width);
   return out;
 }
 
