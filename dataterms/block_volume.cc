@@ -2,28 +2,10 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <cstdlib>
-
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 #include "engine/core/errors.h"
 
 namespace semrec {
-
-void* AllocateLargeArray(std::size_t bytes) {
-  constexpr std::size_t kHugePage = std::size_t{2} << 20;
-  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-  void* p = std::aligned_alloc(kHugePage, rounded);
-  if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  ::madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without huge pages it is 4 KiB pages
-#endif
-  return p;
-}
-
-void FreeLargeArray(void* p) noexcept { std::free(p); }
 
 BlockLayout::BlockLayout(const GridSpec& spec) : spec_(spec) {
   blocks_per_axis_ = (spec.dims.array() + (kDataBlockDim - 1)) / kDataBlockDim;

@@ -9,7 +9,6 @@
 //       if (layout.Inside(b, v)) { Eigen::Vector3i ijk = layout.Voxel(b, v); ... }
 #pragma once
 
-#include <cstddef>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -25,14 +24,7 @@ namespace semrec {
 // A std::allocator whose value-initialization is default-initialization:
 // BlockFloats(n) is not zero-filled, so that the accumulation's parallel block
 // loop writes (and first-touches) each block's values itself, cache-hot,
-// instead of one thread zeroing hundreds of MiB beforehand. Arrays of 32 MiB
-// and more are 2 MiB-aligned and, on Linux, asked for transparent huge pages
-// (where the system leaves that to madvise, as Debian does): one page fault
-// per 2 MiB instead of per 4 KiB.
-void* AllocateLargeArray(std::size_t bytes);
-void FreeLargeArray(void* p) noexcept;
-inline constexpr std::size_t kLargeArrayBytes = std::size_t{32} << 20;
-
+// instead of one thread zeroing hundreds of MiB beforehand.
 template <typename T>
 struct DefaultInitAllocator : std::allocator<T> {
   using value_type = T;
@@ -43,14 +35,6 @@ struct DefaultInitAllocator : std::allocator<T> {
   DefaultInitAllocator() = default;
   template <typename U>
   DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n) {
-    if (n * sizeof(T) < kLargeArrayBytes) return std::allocator<T>::allocate(n);
-    return static_cast<T*>(AllocateLargeArray(n * sizeof(T)));
-  }
-  void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < kLargeArrayBytes) return std::allocator<T>::deallocate(p, n);
-    FreeLargeArray(p);
-  }
   template <typename U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
     ::new (static_cast<void*>(p)) U;
