@@ -180,49 +180,54 @@ BlockCase Classify(const BlockFootprint& f, const PreparedView& view, int height
 
 PreparedView PrepareView(const Dataset& dataset, const View& view, double voxel_size_m,
                          const DataTermOptions& options) {
-  const ViewEvidence ev = PrepareViewEvidence(dataset, view, options);
+  ViewEvidence ev = PrepareViewEvidence(dataset, view, options);
   PreparedView out;
   out.stats = ev.stats;
   const size_t pixels = ev.depth.size();
   out.rules.resize(pixels);
-  if (ev.has_classes()) out.classes.assign(pixels * ev.num_labels, 0.0f);
+  // Each pixel's class costs are scaled where they are (MakePixelRule reads
+  // σ_l before it writes l), then the array becomes the view's. Pixels without
+  // a class layer keep their unscaled σ, which no voxel reads.
   for (size_t p = 0; p < pixels; ++p)
     out.rules[p] = MakePixelRule(ev, static_cast<int>(p), voxel_size_m, options,
-                                 out.classes.empty() ? nullptr : &out.classes[p * ev.num_labels]);
+                                 ev.has_classes() ? &ev.class_cost[p * ev.num_labels] : nullptr);
+  out.classes = std::move(ev.class_cost);
   SummarizeTiles(ev.width, ev.height, &out);
   return out;
 }
 
-// Adds one view's costs to the voxels of `box` in block b (costs at
+// Adds one view's costs to the voxels of block b (costs at
 // block[l * kDataBlockVoxels + v]): settled as a whole from the tiles when
-// the box's footprint allows it, else voxel by voxel. Every path adds what
+// the block's footprint allows it, else voxel by voxel. Every path adds what
 // the voxel loop would add, voxel for voxel, so the sums do not depend on
 // which one ran. (Settling the octants of unsettled blocks too was measured
 // slower: most stay unsettled and their footprints cost 8 projections each.)
-void AddBoxCosts(const BlockLayout& layout, int b, const VoxelBox& box, const ViewProjector& proj,
-                 const PreparedView& view, int n, float* block, std::uint8_t* seen) {
+void AddBlockCosts(const BlockLayout& layout, int b, const ViewProjector& proj,
+                   const PreparedView& view, int n, float* block, std::uint8_t* seen) {
   float free_cost = 0;
-  const BlockFootprint footprint = FootprintOf(layout, b, box, proj);
-  // A bounded footprint already tells whether the box can be seen (Classify:
-  // kNothing when it lies beside the image); otherwise test the block's corners.
+  const BlockFootprint footprint = FootprintOf(layout, b, proj);
+  // A bounded footprint already tells whether the block can be seen (Classify:
+  // kNothing when it lies beside the image); otherwise test its corners.
   if (!footprint.bounded && !BlockMayBeVisible(layout, b, proj)) return;
   const BlockCase settled = Classify(footprint, view, proj.height, &free_cost);
   const PixelRule* rules = view.rules.data();
   switch (settled) {
     case BlockCase::kNothing:
       return;
-    case BlockCase::kFreeOnly:
-      for (int z = box.lo.z(); z < box.hi.z(); ++z)
-        for (int y = box.lo.y(); y < box.hi.y(); ++y) {
+    case BlockCase::kFreeOnly: {
+      const Eigen::Vector3i extent = BlockExtent(layout, b);
+      for (int z = 0; z < extent.z(); ++z)
+        for (int y = 0; y < extent.y(); ++y) {
           const int v0 = (z * kDataBlockDim + y) * kDataBlockDim;
-          for (int x = box.lo.x(); x < box.hi.x(); ++x) {
+          for (int x = 0; x < extent.x(); ++x) {
             block[v0 + x] += free_cost;
             seen[v0 + x] = 1;
           }
         }
       return;
+    }
     case BlockCase::kFrontOnly:
-      ForEachVoxelInBox(layout, b, box, proj, [&](int v, double, int pixel) {
+      ForEachVoxelInBlock(layout, b, proj, [&](int v, double, int pixel) {
         block[v] += rules[pixel].free_cost;
         seen[v] = 1;
       });
@@ -231,7 +236,7 @@ void AddBoxCosts(const BlockLayout& layout, int b, const VoxelBox& box, const Vi
       break;
   }
   const float* classes = view.classes.empty() ? nullptr : view.classes.data();
-  ForEachVoxelInBox(layout, b, box, proj, [&](int v, double z, int pixel) {
+  ForEachVoxelInBlock(layout, b, proj, [&](int v, double z, int pixel) {
     const float* c = classes ? classes + static_cast<size_t>(pixel) * n : nullptr;
     if (AddRuleCosts(rules[pixel], c, static_cast<float>(z), n, block + v, kDataBlockVoxels))
       seen[v] = 1;
@@ -266,8 +271,9 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
   if (dataset.views.empty()) std::fill(out.costs.begin(), out.costs.end(), 0.0f);
   out.observed.assign(blocks * kDataBlockVoxels, 0);
 
-  // Evidence per pixel while a batch is loaded: the rule, the scaled class
-  // costs and, transiently, the ViewEvidence it is made from.
+  // Evidence per pixel while a batch is loaded: the rule and the scaled class
+  // costs, plus, transiently, the maps they are made from (the score map's
+  // channels, depth, weight, sky).
   const size_t bytes_per_pixel =
       sizeof(PixelRule) + (semantic ? 2 * n * sizeof(float) : 0) + 4 * sizeof(float);
   const std::vector<int> order = out.layout.MortonOrder();
@@ -291,7 +297,7 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
         if (first == 0) std::fill(block, block + static_cast<size_t>(n) * kDataBlockVoxels, 0.0f);
         std::uint8_t* seen = &out.observed[static_cast<size_t>(b) * kDataBlockVoxels];
         for (size_t k = 0; k < batch.size(); ++k)
-          AddBoxCosts(out.layout, b, BlockBox(out.layout, b), projectors[k], batch[k], n, block, seen);
+          AddBlockCosts(out.layout, b, projectors[k], batch[k], n, block, seen);
       }
     });
     if (progress)

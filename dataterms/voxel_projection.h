@@ -73,41 +73,31 @@ inline bool BlockMayBeVisible(const BlockLayout& layout, int b, const ViewProjec
   return max_u >= -mu && min_u <= view.width + mu && max_v >= -mv && min_v <= view.height + mv;
 }
 
-// A box of a block's voxels, local coordinates [lo, hi) (x, y, z), already
-// clipped to the grid.
-struct VoxelBox {
-  Eigen::Vector3i lo = Eigen::Vector3i::Zero();
-  Eigen::Vector3i hi = Eigen::Vector3i::Constant(kDataBlockDim);
-  bool empty() const { return (hi.array() <= lo.array()).any(); }
-};
-
-// The voxels of block b inside the grid.
-inline VoxelBox BlockBox(const BlockLayout& layout, int b) {
-  VoxelBox box;
-  box.hi = (layout.spec().dims - kDataBlockDim * layout.coord(b))
-               .cwiseMin(Eigen::Vector3i::Constant(kDataBlockDim));
-  return box;
+// How many voxels of block b lie inside the grid along x, y, z (8 except
+// at the grid's far edges).
+inline Eigen::Vector3i BlockExtent(const BlockLayout& layout, int b) {
+  return (layout.spec().dims - kDataBlockDim * layout.coord(b))
+      .cwiseMin(Eigen::Vector3i::Constant(kDataBlockDim));
 }
 
-// Where the voxel centres of a box land in a pinhole view: since they lie in
-// the convex hull of the box's corner centres and a pinhole projects convex
-// sets in front of the camera to convex sets, the corner centres bound the
-// pixel coordinates and (z being affine) the depths of all of them.
-// `bounded` is false for cameras with distortion or boxes not wholly in
-// front of the camera: then nothing is known.
+// Where the voxel centres of block b (those inside the grid) land in a
+// pinhole view: since they lie in the convex hull of the extreme centres and
+// a pinhole projects convex sets in front of the camera to convex sets, the
+// extreme centres bound the pixel coordinates and (z being affine) the
+// depths of all of them. `bounded` is false for cameras with distortion or
+// blocks not wholly in front of the camera: then nothing is known.
 struct BlockFootprint {
   bool bounded = false;
   double min_u = 0, max_u = 0, min_v = 0, max_v = 0;  // pixel coordinates
   double min_z = 0, max_z = 0;                        // camera depth, metres
 };
 
-inline BlockFootprint FootprintOf(const BlockLayout& layout, int b, const VoxelBox& box,
-                                  const ViewProjector& view) {
+inline BlockFootprint FootprintOf(const BlockLayout& layout, int b, const ViewProjector& view) {
   BlockFootprint f;
-  if (!view.pinhole || box.empty()) return f;
+  if (!view.pinhole) return f;
   const GridSpec& spec = layout.spec();
-  const Eigen::Vector3i base = kDataBlockDim * layout.coord(b);
-  const Eigen::Vector3i lo = base + box.lo, last = base + box.hi - Eigen::Vector3i::Ones();
+  const Eigen::Vector3i lo = kDataBlockDim * layout.coord(b);
+  const Eigen::Vector3i last = lo + BlockExtent(layout, b) - Eigen::Vector3i::Ones();
   f.min_u = f.min_v = f.min_z = INFINITY;
   f.max_u = f.max_v = f.max_z = -INFINITY;
   for (int c = 0; c < 8; ++c) {
@@ -128,13 +118,13 @@ inline BlockFootprint FootprintOf(const BlockLayout& layout, int b, const VoxelB
   return f;
 }
 
-// The voxel loop over a box of block b, without the visibility test.
+// The voxel loop over block b, without the visibility test.
 template <typename Fn>
-void ForEachVoxelInBox(const BlockLayout& layout, int b, const VoxelBox& box,
-                       const ViewProjector& view, Fn&& fn) {
+void ForEachVoxelInBlock(const BlockLayout& layout, int b, const ViewProjector& view, Fn&& fn) {
   const GridSpec& spec = layout.spec();
-  const Eigen::Vector3i first = kDataBlockDim * layout.coord(b) + box.lo;
-  // Camera coordinates of the box's first voxel centre and their steps per
+  const Eigen::Vector3i first = kDataBlockDim * layout.coord(b);
+  const Eigen::Vector3i extent = BlockExtent(layout, b);
+  // Camera coordinates of the block's first voxel centre and their steps per
   // voxel along x, y, z; for pinhole cameras the same in K-space, where
   // (u, v) = (q_x / q_z, q_y / q_z) and q_z is the depth.
   const Eigen::Vector3d p0 =
@@ -147,13 +137,12 @@ void ForEachVoxelInBox(const BlockLayout& layout, int b, const VoxelBox& box,
   const double width = view.width, height = view.height;
   const int stride = view.width;
   const double dx = q_step(0, 0), dy = q_step(1, 0), dz = q_step(2, 0);
-  for (int z = box.lo.z(); z < box.hi.z(); ++z) {
-    for (int y = box.lo.y(); y < box.hi.y(); ++y) {
-      const Eigen::Vector3d row =
-          q0 + q_step.col(1) * (y - box.lo.y()) + q_step.col(2) * (z - box.lo.z());
+  for (int z = 0; z < extent.z(); ++z) {
+    for (int y = 0; y < extent.y(); ++y) {
+      const Eigen::Vector3d row = q0 + q_step.col(1) * y + q_step.col(2) * z;
       double qx = row.x(), qy = row.y(), qz = row.z();
       const int v0 = (z * kDataBlockDim + y) * kDataBlockDim;
-      for (int x = box.lo.x(); x < box.hi.x(); ++x, qx += dx, qy += dy, qz += dz) {
+      for (int x = 0; x < extent.x(); ++x, qx += dx, qy += dy, qz += dz) {
         if (qz <= 0) continue;
         double u, w;
         if (pinhole) {
@@ -175,7 +164,7 @@ void ForEachVoxelInBox(const BlockLayout& layout, int b, const VoxelBox& box,
 template <typename Fn>
 void ForEachVoxelInView(const BlockLayout& layout, int b, const ViewProjector& view, Fn&& fn) {
   if (!BlockMayBeVisible(layout, b, view)) return;
-  ForEachVoxelInBox(layout, b, BlockBox(layout, b), view, std::forward<Fn>(fn));
+  ForEachVoxelInBlock(layout, b, view, std::forward<Fn>(fn));
 }
 
 // The same for one-off callers (tests, benchmarks' counters).
