@@ -20,14 +20,9 @@ TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
   out.layout = BlockLayout(spec);
   out.truncation_m = options.tsdf_truncation_voxels * spec.voxel_size_m;
   const size_t voxels = static_cast<size_t>(out.layout.num_blocks()) * kDataBlockVoxels;
-  // Initialized block by block in the first batch's parallel loop (or here
-  // when there are no views).
+  // Initialized block by block in the first batch's parallel loop.
   out.tsdf.resize(voxels);
   out.weight.resize(voxels);
-  if (dataset.views.empty()) {
-    std::fill(out.tsdf.begin(), out.tsdf.end(), 1.0f);
-    std::fill(out.weight.begin(), out.weight.end(), 0.0f);
-  }
   DataTermOptions depth_only = options;
   depth_only.kind = DataTermKind::kTvFlux;  // no score maps needed
   const double mu = out.truncation_m;
@@ -37,31 +32,20 @@ TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
   // ViewEvidence they are taken from.
   struct DepthView {
     std::vector<float> depth, weight;
+    ViewEvidenceStats stats;
   };
   const size_t bytes_per_pixel = 4 * sizeof(float);
-  const std::vector<int> order = out.layout.MortonOrder();
-  const int total = static_cast<int>(dataset.views.size());
-  for (int first = 0; first < total;) {
-    const int last = BatchEnd(dataset, first, bytes_per_pixel, options.evidence_budget_mib);
-    std::vector<DepthView> batch(static_cast<size_t>(last - first));
-    std::vector<ViewEvidenceStats> stats(batch.size());
-    ForEachViewInParallel(first, last, [&](int vi) {
-      ViewEvidence ev = PrepareViewEvidence(dataset, dataset.views[vi], depth_only);
-      stats[vi - first] = ev.stats;
-      batch[vi - first] = {std::move(ev.depth), std::move(ev.weight)};
-    });
-    std::vector<ViewProjector> projectors;
-    for (int vi = first; vi < last; ++vi) {
-      out.stats += stats[vi - first];
-      projectors.emplace_back(dataset.CameraOf(dataset.views[vi]), dataset.views[vi].cam_from_world);
-    }
-    tbb::parallel_for(tbb::blocked_range<int>(0, out.layout.num_blocks()),
-                      [&](const tbb::blocked_range<int>& range) {
-      for (int i = range.begin(); i < range.end(); ++i) {
-        const int b = order[i];
+  out.stats = AccumulateInBatches<DepthView>(
+      dataset, out.layout, bytes_per_pixel, options.evidence_budget_mib, progress,
+      [&](int vi) {
+        ViewEvidence ev = PrepareViewEvidence(dataset, dataset.views[vi], depth_only);
+        return DepthView{std::move(ev.depth), std::move(ev.weight), ev.stats};
+      },
+      [&](int b, bool first_batch, const std::vector<DepthView>& batch,
+          const std::vector<ViewProjector>& projectors) {
         float* t = &out.tsdf[static_cast<size_t>(b) * kDataBlockVoxels];
         float* w = &out.weight[static_cast<size_t>(b) * kDataBlockVoxels];
-        if (first == 0) {
+        if (first_batch) {
           std::fill(t, t + kDataBlockVoxels, 1.0f);
           std::fill(w, w + kDataBlockVoxels, 0.0f);
         }
@@ -82,12 +66,7 @@ TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
             w[v] = static_cast<float>(w_new);
           });
         }
-      }
-    });
-    if (progress)
-      for (int vi = first; vi < last; ++vi) progress(vi + 1, total);
-    first = last;
-  }
+      });
   return out;
 }
 

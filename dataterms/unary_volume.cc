@@ -265,10 +265,8 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
   out.num_labels = semantic ? dataset.labels.size() : 2;
   const int n = out.num_labels;
   const size_t blocks = static_cast<size_t>(out.layout.num_blocks());
-  // Zeroed block by block in the first batch's parallel loop (or here when
-  // there are no views).
+  // Zeroed block by block in the first batch's parallel loop.
   out.costs.resize(blocks * n * kDataBlockVoxels);
-  if (dataset.views.empty()) std::fill(out.costs.begin(), out.costs.end(), 0.0f);
   out.observed.assign(blocks * kDataBlockVoxels, 0);
 
   // Evidence per pixel while a batch is loaded: the rule and the scaled class
@@ -276,34 +274,17 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
   // channels, depth, weight, sky).
   const size_t bytes_per_pixel =
       sizeof(PixelRule) + (semantic ? 2 * n * sizeof(float) : 0) + 4 * sizeof(float);
-  const std::vector<int> order = out.layout.MortonOrder();
-  const int total = static_cast<int>(dataset.views.size());
-  for (int first = 0; first < total;) {
-    const int last = BatchEnd(dataset, first, bytes_per_pixel, options.evidence_budget_mib);
-    std::vector<PreparedView> batch(static_cast<size_t>(last - first));
-    ForEachViewInParallel(first, last, [&](int vi) {
-      batch[vi - first] = PrepareView(dataset, dataset.views[vi], spec.voxel_size_m, options);
-    });
-    std::vector<ViewProjector> projectors;
-    for (int vi = first; vi < last; ++vi) {
-      out.stats += batch[vi - first].stats;
-      projectors.emplace_back(dataset.CameraOf(dataset.views[vi]), dataset.views[vi].cam_from_world);
-    }
-    tbb::parallel_for(tbb::blocked_range<int>(0, out.layout.num_blocks()),
-                      [&](const tbb::blocked_range<int>& range) {
-      for (int i = range.begin(); i < range.end(); ++i) {
-        const int b = order[i];
+  out.stats = AccumulateInBatches<PreparedView>(
+      dataset, out.layout, bytes_per_pixel, options.evidence_budget_mib, progress,
+      [&](int vi) { return PrepareView(dataset, dataset.views[vi], spec.voxel_size_m, options); },
+      [&](int b, bool first_batch, const std::vector<PreparedView>& batch,
+          const std::vector<ViewProjector>& projectors) {
         float* block = &out.costs[static_cast<size_t>(b) * n * kDataBlockVoxels];
-        if (first == 0) std::fill(block, block + static_cast<size_t>(n) * kDataBlockVoxels, 0.0f);
+        if (first_batch) std::fill(block, block + static_cast<size_t>(n) * kDataBlockVoxels, 0.0f);
         std::uint8_t* seen = &out.observed[static_cast<size_t>(b) * kDataBlockVoxels];
         for (size_t k = 0; k < batch.size(); ++k)
           AddBlockCosts(out.layout, b, projectors[k], batch[k], n, block, seen);
-      }
-    });
-    if (progress)
-      for (int vi = first; vi < last; ++vi) progress(vi + 1, total);
-    first = last;
-  }
+      });
   return out;
 }
 

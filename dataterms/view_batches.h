@@ -6,20 +6,24 @@
 // than once per view, and the maps of a batch are read and converted in
 // parallel.
 //
-//   for (int first = 0; first < n; first = last) {
-//     const int last = BatchEnd(dataset, first, bytes_per_pixel, options.evidence_budget_mib);
-//     std::vector<Evidence> batch(last - first);
-//     ForEachViewInParallel(first, last, [&](int v) { batch[v - first] = Load(v); });
-//     ...
-//   }
+//   ViewEvidenceStats stats = AccumulateInBatches<MyEvidence>(
+//       dataset, layout, bytes_per_pixel, options.evidence_budget_mib, progress,
+//       [&](int vi) { return Load(vi); },                      // in parallel over views
+//       [&](int b, bool first, const std::vector<MyEvidence>& batch,
+//           const std::vector<ViewProjector>& views) { ... });  // in parallel over blocks
 #pragma once
 
 #include <cstddef>
 #include <exception>
+#include <functional>
 #include <vector>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "dataterms/block_volume.h"
+#include "dataterms/view_evidence.h"
+#include "dataterms/voxel_projection.h"
 #include "engine/dataset/dataset.h"
 
 namespace semrec {
@@ -57,6 +61,42 @@ void ForEachViewInParallel(int first, int last, Fn&& fn) {
   });
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+// The loop both accumulations share. For each batch: load(vi) -> Evidence
+// (which has a `stats` member) for its views in parallel, then visit(b,
+// first_batch, batch, projectors) for every block, in Morton order, each
+// block by one task, the batch in dataset order; progress(vi + 1, total)
+// after each view of the batch. With no views, every block is visited once
+// with an empty batch, so that visit can initialize a block when
+// first_batch is set. Returns the views' stats summed in dataset order.
+template <typename Evidence, typename Load, typename Visit>
+ViewEvidenceStats AccumulateInBatches(const Dataset& dataset, const BlockLayout& layout,
+                                      std::size_t bytes_per_pixel, double budget_mib,
+                                      const std::function<void(int, int)>& progress, Load&& load,
+                                      Visit&& visit) {
+  const std::vector<int> order = layout.MortonOrder();
+  const int total = static_cast<int>(dataset.views.size());
+  ViewEvidenceStats stats;
+  for (int first = 0; first < total || (first == 0 && total == 0);) {
+    const int last = total == 0 ? 0 : BatchEnd(dataset, first, bytes_per_pixel, budget_mib);
+    std::vector<Evidence> batch(static_cast<size_t>(last - first));
+    ForEachViewInParallel(first, last, [&](int vi) { batch[vi - first] = load(vi); });
+    std::vector<ViewProjector> projectors;
+    for (int vi = first; vi < last; ++vi) {
+      stats += batch[vi - first].stats;
+      projectors.emplace_back(dataset.CameraOf(dataset.views[vi]), dataset.views[vi].cam_from_world);
+    }
+    tbb::parallel_for(tbb::blocked_range<int>(0, layout.num_blocks()),
+                      [&](const tbb::blocked_range<int>& range) {
+      for (int i = range.begin(); i < range.end(); ++i) visit(order[i], first == 0, batch, projectors);
+    });
+    if (progress)
+      for (int vi = first; vi < last; ++vi) progress(vi + 1, total);
+    if (total == 0) break;
+    first = last;
+  }
+  return stats;
 }
 
 }  // namespace semrec

@@ -395,6 +395,23 @@ TEST(DataTerms, BatchesAndThreadsDoNotChangeTheSums) {
   EXPECT_EQ(all.weight, single.weight);
 }
 
+TEST(DataTerms, NoViewsGiveZeroCostsAndAnUnobservedTsdf) {
+  // The cost arrays are initialized by the blocks' first visit, which must
+  // happen without any view too.
+  PlaneScene scene(2.0);
+  scene.dataset.views.clear();
+  DataTermOptions options;
+  options.kind = DataTermKind::kTvFlux;
+  const UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  ASSERT_FALSE(costs.costs.empty());
+  for (float c : costs.costs) ASSERT_EQ(c, 0.0f);
+  for (std::uint8_t o : costs.observed) ASSERT_EQ(o, 0);
+  options.kind = DataTermKind::kTsdf;
+  const TsdfVolume tsdf = IntegrateTsdf(scene.dataset, scene.spec, options);
+  for (float t : tsdf.tsdf) ASSERT_EQ(t, 1.0f);
+  for (float w : tsdf.weight) ASSERT_EQ(w, 0.0f);
+}
+
 TEST(DataTerms, BadMapsFailNamingTheFile) {
   PlaneScene scene(2.0);
   // Depth of the wrong size.
