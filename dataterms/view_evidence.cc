@@ -61,8 +61,9 @@ void CheckSize(const FloatImage& map, const Camera& cam, const std::filesystem::
 }
 
 // Per pixel: channel probabilities summed per label, renormalized, σ = −log p
-// clamped. In float (logf): the costs are stored as float anyway, and the
-// double logarithm was most of the time spent preparing a view.
+// clamped. In float (logf): the costs are stored as float anyway (preparing
+// the demo's 24 views on one thread, reading included: 377 ms with double
+// logarithms, 343 ms with these; measured once with a scratch timer).
 void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_map, int num_labels,
                     const DataTermOptions& options, const std::filesystem::path& path,
                     ViewEvidence* ev) {
