@@ -201,7 +201,7 @@ PreparedView PrepareView(const Dataset& dataset, const View& view, double voxel_
 // the block's footprint allows it, else voxel by voxel. Every path adds what
 // the voxel loop would add, voxel for voxel, so the sums do not depend on
 // which one ran. (Settling the octants of unsettled blocks too was measured
-// slower, 633 vs 590 ms at 0.25 m: docs/dataterms.md, "Accumulation".)
+// slower, 613 vs 560 ms at 0.25 m: docs/dataterms.md, "Accumulation".)
 void AddBlockCosts(const BlockLayout& layout, int b, const ViewProjector& proj,
                    const PreparedView& view, int n, float* block, std::uint8_t* seen) {
   float free_cost = 0;
