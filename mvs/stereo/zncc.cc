@@ -1,5 +1,6 @@
 #include "mvs/stereo/zncc.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -48,23 +49,28 @@ inline int Reflect101(int i, int n) {
 void WindowMoments(const cv::Mat& ref, const cv::Mat& other, int window_px, cv::Mat* products,
                    cv::Mat* moments) {
   const int rows = other.rows, cols = other.cols, r = window_px / 2, n3 = 3 * cols;
-  products->create(other.size(), CV_32FC3);
-  moments->create(rows, n3, CV_32F);  // planar per row: J | J² | IJ
+  // Both planar per row (J | J² | IJ): every pass below reads and writes with
+  // stride 1, and the products and column sums vectorise.
+  products->create(rows, n3, CV_32F);
+  moments->create(rows, n3, CV_32F);
   for (int y = 0; y < rows; ++y) {
     const float* i = ref.ptr<float>(y);
     const float* j = other.ptr<float>(y);
     float* p = products->ptr<float>(y);
     for (int x = 0; x < cols; ++x) {
-      p[3 * x] = j[x];
-      p[3 * x + 1] = j[x] * j[x];
-      p[3 * x + 2] = i[x] * j[x];
+      p[x] = j[x];
+      p[cols + x] = j[x] * j[x];
+      p[2 * cols + x] = i[x] * j[x];
     }
   }
   // Separable box filter in float with borders reflected (as cv::boxFilter's
   // BORDER_REFLECT_101): a running column sum (vectorised along the row),
   // then a running row sum. Its own float code is faster than OpenCV's
   // double-precision sums and its cost does not grow with the window.
-  std::vector<float> col(n3, 0.0f), padded(3 * (cols + 2 * r));
+  std::vector<float> col(n3, 0.0f);
+  // The column sums of one channel with r reflected values on either side.
+  const int padded_cols = cols + 2 * r;
+  std::vector<float> padded(3 * static_cast<size_t>(padded_cols));
   for (int dy = -r; dy <= r; ++dy) {
     const float* p = products->ptr<float>(Reflect101(dy, rows));
     for (int k = 0; k < n3; ++k) col[k] += p[k];
@@ -76,26 +82,33 @@ void WindowMoments(const cv::Mat& ref, const cv::Mat& other, int window_px, cv::
       const float* sub = products->ptr<float>(Reflect101(y - r - 1, rows));
       for (int k = 0; k < n3; ++k) col[k] += add[k] - sub[k];
     }
-    for (int x = -r; x < cols + r; ++x) {
-      const int sx = 3 * Reflect101(x, cols), dx = 3 * (x + r);
-      padded[dx] = col[sx];
-      padded[dx + 1] = col[sx + 1];
-      padded[dx + 2] = col[sx + 2];
+    for (int c = 0; c < 3; ++c) {
+      const float* src = col.data() + static_cast<size_t>(c) * cols;
+      float* dst = padded.data() + static_cast<size_t>(c) * padded_cols;
+      std::copy(src, src + cols, dst + r);
+      for (int x = -r; x < 0; ++x) dst[x + r] = src[Reflect101(x, cols)];
+      for (int x = cols; x < cols + r; ++x) dst[x + r] = src[Reflect101(x, cols)];
     }
+    // The three running sums, one chain each, in the order the windows slide
+    // (the same additions, in the same order, as one channel at a time).
+    const float* q0 = padded.data();
+    const float* q1 = q0 + padded_cols;
+    const float* q2 = q1 + padded_cols;
     float s0 = 0, s1 = 0, s2 = 0;
     for (int k = 0; k < window_px; ++k) {
-      s0 += padded[3 * k];
-      s1 += padded[3 * k + 1];
-      s2 += padded[3 * k + 2];
+      s0 += q0[k];
+      s1 += q1[k];
+      s2 += q2[k];
     }
     float* out = moments->ptr<float>(y);
-    for (int x = 0; x < cols; ++x) {
-      if (x > 0) {
-        const int a = 3 * (x + window_px - 1), b = 3 * (x - 1);
-        s0 += padded[a] - padded[b];
-        s1 += padded[a + 1] - padded[b + 1];
-        s2 += padded[a + 2] - padded[b + 2];
-      }
+    out[0] = s0 * scale;
+    out[cols] = s1 * scale;
+    out[2 * cols] = s2 * scale;
+    for (int x = 1; x < cols; ++x) {
+      const int a = x + window_px - 1, b = x - 1;
+      s0 += q0[a] - q0[b];
+      s1 += q1[a] - q1[b];
+      s2 += q2[a] - q2[b];
       out[x] = s0 * scale;
       out[cols + x] = s1 * scale;
       out[2 * cols + x] = s2 * scale;

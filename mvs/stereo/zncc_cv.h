@@ -27,7 +27,8 @@ WindowStats ReferenceStats(const cv::Mat& image, int window_px, double min_std);
 // into *moments, borders reflected as BORDER_REFLECT_101; float running sums.
 // *moments is CV_32F of rows × 3·cols, planar per row (the J means of the
 // row, then its J² means, then its I·J means) so that the sweep's per-pixel
-// loop reads each with stride 1; *products is scratch (CV_32FC3).
+// loop reads each with stride 1; *products is scratch (CV_32F, the same planar
+// layout: J, J², I·J per row).
 void WindowMoments(const cv::Mat& ref, const cv::Mat& other, int window_px, cv::Mat* products,
                    cv::Mat* moments);
 

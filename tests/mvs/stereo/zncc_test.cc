@@ -1,5 +1,6 @@
 // ZNCC: 1 for a patch with itself and with an affine brightness change,
-// near 0 for unrelated patches; the box-filter map equals the direct formula.
+// near 0 for unrelated patches; the box-filter map equals the direct formula,
+// at the reflected borders too.
 #include "mvs/stereo/zncc.h"
 
 #include <random>
@@ -19,10 +20,15 @@ FloatImage RandomImage(int w, int h, unsigned seed) {
   return img;
 }
 
+// Reflect-101 (OpenCV's default border, the rule ZnccMap documents): -1 -> 1, n -> n - 2.
+int Reflect101(int i, int n) { return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i); }
+
+// The (2r+1)² window around (cx, cy), borders reflected.
 std::vector<float> Patch(const FloatImage& img, int cx, int cy, int r) {
   std::vector<float> p;
   for (int y = cy - r; y <= cy + r; ++y)
-    for (int x = cx - r; x <= cx + r; ++x) p.push_back(img.at(x, y));
+    for (int x = cx - r; x <= cx + r; ++x)
+      p.push_back(img.at(Reflect101(x, img.width), Reflect101(y, img.height)));
   return p;
 }
 
@@ -65,6 +71,24 @@ TEST(Zncc, MapMatchesDirectFormulaInTheInterior) {
       for (int x = r; x < a.width - r; x += 3)
         EXPECT_NEAR(z.at(x, y), PatchZncc(Patch(a, x, y, r), Patch(b, x, y, r)), 2e-4)
             << "window " << window << " at " << x << "," << y;
+  }
+}
+
+// Every pixel, the borders included: windows that cross one or two edges
+// (an image only a little wider than the window) read reflected pixels.
+TEST(Zncc, MapMatchesDirectFormulaAtTheBorders) {
+  for (const auto& [w, h] : {std::pair{9, 8}, std::pair{33, 12}}) {
+    const FloatImage a = RandomImage(w, h, 6);
+    FloatImage b = RandomImage(w, h, 7);
+    for (size_t i = 0; i < b.data.size(); ++i) b.data[i] = 0.5f * a.data[i] + 0.5f * b.data[i];
+    for (int window : {3, 7}) {
+      const FloatImage z = ZnccMap(a, b, window);
+      const int r = window / 2;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          EXPECT_NEAR(z.at(x, y), PatchZncc(Patch(a, x, y, r), Patch(b, x, y, r)), 2e-4)
+              << w << "x" << h << " window " << window << " at " << x << "," << y;
+    }
   }
 }
 
