@@ -293,7 +293,9 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
                     pose_format.empty() ? "?" : pose_format);
     fusion_options.dataterm.depth_sigma_per_m2 = 0;
   }
-  json fusion_sig = fusion_options.ToJson();
+  // A rerun with another evidence budget, checkpoint interval or --resume
+  // finds the fused model it already has.
+  json fusion_sig = fusion_options.ResultSignature();
   const fs::path summary_file = ws.model_dir() / "summary.json";
   if (ws.StageDone("fusion", fusion_sig) && fs::exists(summary_file)) {
     seconds["fusion"] = "cached";

@@ -92,6 +92,12 @@ struct ReconstructOptions {
 
   bool Check(std::string* why) const;
   nlohmann::json ToJson() const;
+  // ToJson() without the fields that change how the work is done but not
+  // its result (the evidence budget: batches give bit-identical sums; the
+  // checkpoint interval and resume: a resumed solve continues the same
+  // iterations; the memory limit: it only refuses): what a cached result is
+  // keyed on.
+  nlohmann::json ResultSignature() const;
 };
 
 struct ReconstructResult {

@@ -86,4 +86,13 @@ nlohmann::json ReconstructOptions::ToJson() const {
                                                  {"scale", object_prior_scale}}}};
 }
 
+nlohmann::json ReconstructOptions::ResultSignature() const {
+  nlohmann::json j = ToJson();
+  j["dataterm"].erase("evidence_budget_mib");
+  j.erase("checkpoint_interval");
+  j.erase("resume");
+  j.erase("max_memory_bytes");
+  return j;
+}
+
 }  // namespace semrec

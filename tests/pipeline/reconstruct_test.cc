@@ -255,3 +255,33 @@ TEST(GroundBelowGrid, UnseenGroundAlongTheGridEdgeRunsOn) {
 
 }  // namespace
 }  // namespace semrec
+
+namespace semrec {
+namespace {
+
+// What a cached fusion is keyed on: every option that changes the labels, and
+// none of those that only change how they are computed (the evidence budget's
+// batches give bit-identical sums: dataterms'
+// BatchesAndThreadsDoNotChangeTheSums).
+TEST(ReconstructOptions, ResultSignatureKeysOnWhatChangesTheResult) {
+  const ReconstructOptions base;
+  const auto same = [&base](auto&& change) {
+    ReconstructOptions o = base;
+    change(o);
+    return o.ResultSignature() == base.ResultSignature();
+  };
+  EXPECT_TRUE(same([](ReconstructOptions& o) { o.dataterm.evidence_budget_mib = 64; }));
+  EXPECT_TRUE(same([](ReconstructOptions& o) { o.checkpoint_interval = 10; }));
+  EXPECT_TRUE(same([](ReconstructOptions& o) { o.resume = true; }));
+  EXPECT_TRUE(same([](ReconstructOptions& o) { o.max_memory_bytes = std::int64_t{1} << 30; }));
+  EXPECT_FALSE(same([&base](ReconstructOptions& o) { o.grid.voxel_size_m = base.grid.voxel_size_m + 0.37; }));
+  EXPECT_FALSE(same([](ReconstructOptions& o) { o.dataterm.beta = 2; }));
+  EXPECT_FALSE(same([](ReconstructOptions& o) { o.solver.max_iterations += 1; }));
+  EXPECT_FALSE(same([](ReconstructOptions& o) { o.coarse_levels += 1; }));
+  // The options written next to the model keep every field.
+  EXPECT_TRUE(base.ToJson()["dataterm"].contains("evidence_budget_mib"));
+  EXPECT_TRUE(base.ToJson().contains("resume"));
+}
+
+}  // namespace
+}  // namespace semrec
