@@ -109,24 +109,14 @@ void RemoveMaps(const fs::path& dataset_dir) {
   }
 }
 
-// The format the workspace's poses came from, as its dataset.json keeps it
-// (ReadSemrecDataset reports "semrec" for every workspace); "" when absent.
-std::string PoseFormatOf(const fs::path& dataset_dir) {
-  const fs::path file = dataset_dir / std::string(kSemrecDatasetFile);
-  const json j = json::parse(ReadFileToString(file), nullptr, /*allow_exceptions=*/false);
-  if (j.is_object() && j.contains("source_format") && j["source_format"].is_string())
-    return j["source_format"].get<std::string>();
-  return "";
-}
-
 void CheckCancel(const std::atomic<bool>* flag, const char* stage) {
   if (flag && flag->load()) throw CancelledError(fmt::format("cancelled before stage '{}'", stage));
 }
 
 }  // namespace
 
-bool PosesAreMetric(std::string_view pose_format, double scale_m_per_unit) {
-  return pose_format == "strecha" || pose_format == "middlebury" || scale_m_per_unit != 1.0;
+double DepthSigmaInSceneUnits(double sigma_per_m2, const Dataset& dataset) {
+  return dataset.scale_known ? sigma_per_m2 * dataset.scale_m_per_unit : 0.0;
 }
 
 bool PhotoReconstructOptions::Check(std::string* why) const {
@@ -285,13 +275,13 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
 
   result.dataset = ReadSemrecDataset(ws.dataset_dir());
   ReconstructOptions fusion_options = o.fusion;
-  const std::string pose_format = PoseFormatOf(ws.dataset_dir());
-  if (!o.depth_sigma_in_scene_units && !PosesAreMetric(pose_format, result.dataset.scale_m_per_unit) &&
-      fusion_options.dataterm.depth_sigma_per_m2 > 0) {
-    SEMREC_LOG_INFO("fusion: the scale of the poses ({}) is unknown: depth noise model off, band in voxels "
-                    "(--depth-sigma applies one in the scene's units)",
-                    pose_format.empty() ? "?" : pose_format);
-    fusion_options.dataterm.depth_sigma_per_m2 = 0;
+  if (!o.depth_sigma_in_scene_units && fusion_options.dataterm.depth_sigma_per_m2 > 0) {
+    if (!result.dataset.scale_known)
+      SEMREC_LOG_INFO("fusion: the scale of the poses is unknown: depth noise model off, band in voxels "
+                      "(--depth-sigma applies one in the scene's units)");
+    // The field holds the coefficient in the scene's units from here on.
+    fusion_options.dataterm.depth_sigma_per_m2 =
+        DepthSigmaInSceneUnits(fusion_options.dataterm.depth_sigma_per_m2, result.dataset);
   }
   // A rerun with another evidence budget, checkpoint interval or --resume
   // finds the fused model it already has.

@@ -56,11 +56,12 @@ struct PhotoReconstructOptions {
   // The fusion (data term, prior, grid, solver, outputs).
   ReconstructOptions fusion;
   // The fusion's depth noise model σ(d) = fusion.dataterm.depth_sigma_per_m2 · d²
-  // is in metres. false: it is applied only when the poses are metric (Strecha
-  // or Middlebury cameras, or a scale from scene options or the camera
-  // height); in SfM's arbitrary units it would be in the wrong units, so the
-  // band and class weights stay in voxels (σ = 0). true: apply it as given
-  // (the user's model in the scene's own units; `--depth-sigma` sets this).
+  // is in metres. false: it is converted to the scene's units when the
+  // dataset's scale is known (Strecha or Middlebury cameras, or a scale from
+  // the scene options or the camera height: DepthSigmaInSceneUnits); in SfM's
+  // arbitrary units it would be in the wrong units, so the band and class
+  // weights stay in voxels (σ = 0). true: apply it as given (the user's model
+  // in the scene's own units; `--depth-sigma` sets this).
   bool depth_sigma_in_scene_units = false;
   // Set to stop cleanly between views / solver iterations (CancelledError).
   const std::atomic<bool>* cancel_flag = nullptr;
@@ -93,11 +94,10 @@ ReconstructInput DetectReconstructInput(const std::filesystem::path& path);
 // recorded and the failed one is not: rerunning continues from it.
 PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options);
 
-// True when the views' world unit is the metre: poses read from a metric
-// camera format (`pose_format` "strecha" or "middlebury", the source_format
-// the workspace's dataset.json keeps), or a scale other than 1 set by the
-// scene frame (given, or from the camera height). COLMAP's SfM units are
-// arbitrary.
-bool PosesAreMetric(std::string_view pose_format, double scale_m_per_unit);
+// The depth noise coefficient of σ(d) = k·d² in the scene's units, for k in
+// metres (DataTermOptions::depth_sigma_per_m2): with s metres per unit,
+// σ = k·(s·d)² / s = (k·s)·d². 0 (no noise model) when the dataset's scale is
+// unknown (Dataset::scale_known: SfM poses without a scale from the scene).
+double DepthSigmaInSceneUnits(double sigma_per_m2, const Dataset& dataset);
 
 }  // namespace semrec

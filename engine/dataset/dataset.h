@@ -76,6 +76,10 @@ struct Dataset {
   Eigen::AlignedBox3d roi;                      // region of interest; isEmpty() = unknown
   std::optional<Eigen::Vector3d> up;            // world "up" unit vector, when known
   double scale_m_per_unit = 1.0;                // metres per world unit (1 when unknown)
+  // Whether scale_m_per_unit is known rather than the default: exact cameras
+  // in metres (Strecha, Middlebury), a synthetic scene, or a scale set from
+  // the scene (mvs/sfm/scene_frame.h). SfM poses alone have no scale.
+  bool scale_known = false;
   std::filesystem::path image_dir;              // folder View::name is relative to; may be empty
   std::filesystem::path source;                 // the path it was read from
   std::string source_format;                    // "colmap-text", "middlebury", ... (for info)

@@ -87,6 +87,7 @@ DatasetSummary DescribeDataset(const Dataset& d) {
   if (!d.roi.isEmpty()) s.roi = d.roi;
   s.up = d.up;
   s.scale_m_per_unit = d.scale_m_per_unit;
+  s.scale_known = d.scale_known;
   return s;
 }
 
@@ -107,7 +108,7 @@ std::string DatasetSummary::ToText() const {
   out += fmt::format("camera centres box: {}\n", BoxText(camera_centres_box));
   out += fmt::format("region of interest: {}\n", BoxText(roi));
   out += up ? fmt::format("up: [{:.6g}, {:.6g}, {:.6g}]\n", up->x(), up->y(), up->z()) : "up: unknown\n";
-  out += fmt::format("scale: {:.6g} m per unit\n", scale_m_per_unit);
+  out += scale_known ? fmt::format("scale: {:.6g} m per unit\n", scale_m_per_unit) : "scale: unknown\n";
   out += "labels:";
   for (const std::string& n : label_names) out += " " + n;
   out += "\n";
@@ -139,6 +140,7 @@ json DatasetSummary::ToJson() const {
   j["roi"] = BoxJson(roi);
   j["up"] = up ? json{up->x(), up->y(), up->z()} : json(nullptr);
   j["scale_m_per_unit"] = scale_m_per_unit;
+  j["scale_known"] = scale_known;
   j["labels"] = label_names;
   return j;
 }

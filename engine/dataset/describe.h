@@ -47,6 +47,7 @@ struct DatasetSummary {
   std::optional<Eigen::AlignedBox3d> roi;
   std::optional<Eigen::Vector3d> up;
   double scale_m_per_unit = 1.0;
+  bool scale_known = false;  // Dataset::scale_known
 
   // Multi-line human-readable report.
   std::string ToText() const;

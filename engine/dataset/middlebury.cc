@@ -70,6 +70,7 @@ Dataset ReadMiddlebury(const fs::path& par_file) {
   Dataset d;
   d.source = par_file;
   d.source_format = "middlebury";
+  d.scale_known = true;  // the cameras are in metres
   d.image_dir = par_file.parent_path();
   size_t i = 0;
   while (i < lines.size() && detail::Trim(lines[i]).empty()) ++i;

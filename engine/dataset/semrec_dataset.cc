@@ -115,6 +115,17 @@ Dataset ReadSemrecDataset(const fs::path& dir) {
       throw FormatError(file, fmt::format("'scale_m_per_unit' = {} must be a positive number", s.dump()));
     d.scale_m_per_unit = s.get<double>();
   }
+  if (j.contains("scale_known")) {
+    if (!j["scale_known"].is_boolean())
+      throw FormatError(file, fmt::format("'scale_known' = {} must be true or false", j["scale_known"].dump()));
+    d.scale_known = j["scale_known"].get<bool>();
+  } else {
+    // Written before the field: the formats with metric cameras, or a scale other than the default.
+    const std::string was = j.contains("source_format") && j["source_format"].is_string()
+                                ? j["source_format"].get<std::string>()
+                                : "";
+    d.scale_known = was == "strecha" || was == "middlebury" || d.scale_m_per_unit != 1.0;
+  }
   json maps = j.contains("maps") ? j["maps"] : json::object();
   if (!maps.is_object()) throw FormatError(file, "'maps' must be an object of folder names");
   for (MapKind kind : kKinds) {
@@ -153,6 +164,7 @@ void WriteSemrecDataset(const Dataset& d, const fs::path& dir) {
   }
   j["up"] = d.up ? json{d.up->x(), d.up->y(), d.up->z()} : json(nullptr);
   j["scale_m_per_unit"] = d.scale_m_per_unit;
+  j["scale_known"] = d.scale_known;
   j["source"] = d.source.string();
   j["source_format"] = d.source_format;
   WriteColmapModel(d, dir / "sparse", ColmapModelFormat::kText);

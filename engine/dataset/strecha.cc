@@ -78,6 +78,7 @@ Dataset ReadStrecha(const fs::path& dir) {
   Dataset d;
   d.source = dir;
   d.source_format = "strecha";
+  d.scale_known = true;  // the cameras are in metres
   for (const fs::path& file : files) {
     View view;
     view.image_id = static_cast<std::uint32_t>(d.views.size() + 1);

@@ -104,6 +104,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
   Dataset dataset;
   dataset.labels = DatasetLabels(scene.labels);
   dataset.up = Eigen::Vector3d::UnitZ();
+  dataset.scale_known = true;  // the scene is built in metres
   dataset.image_dir = out / "images";
   const GridSpec spec = GtGridFor(scene, options.voxel_size_m);
   dataset.roi = spec.BoundsM();

@@ -156,6 +156,7 @@ nlohmann::json SceneFrame::ToJson() const {
   j["roi"] = roi.isEmpty() ? nlohmann::json(nullptr)
                            : nlohmann::json{{"min", v3(roi.min())}, {"max", v3(roi.max())}};
   j["scale_m_per_unit"] = scale_m_per_unit;
+  j["scale_known"] = scale_known;
   return j;
 }
 
@@ -221,12 +222,15 @@ SceneFrame EstimateSceneFrame(const Dataset& dataset, const SceneFrameOptions& o
   }
   if (o.scale_m_per_unit > 0) {
     f.scale_m_per_unit = o.scale_m_per_unit;
+    f.scale_known = true;
   } else if (o.camera_height_m > 0 && f.ground_input) {
     std::vector<double> heights;
     for (const auto& c : centres) heights.push_back(f.ground_input->head<3>().dot(c) + (*f.ground_input)[3]);
     f.scale_m_per_unit = o.camera_height_m / Percentile(heights, 50.0);
+    f.scale_known = true;
   } else {
     f.scale_m_per_unit = dataset.scale_m_per_unit;
+    f.scale_known = dataset.scale_known;
   }
   return f;
 }
@@ -238,6 +242,7 @@ void ApplySceneFrame(const SceneFrame& frame, Dataset* dataset) {
   dataset->up = frame.aligned_from_input.rotation * frame.up_input;
   dataset->roi = frame.roi;
   dataset->scale_m_per_unit = frame.scale_m_per_unit;
+  dataset->scale_known = frame.scale_known;
 }
 
 Rigid3d ReadAlignedFromInput(const std::filesystem::path& path) {

@@ -71,6 +71,7 @@ struct SceneFrame {
   Rigid3d aligned_from_input;   // identity unless align_up
   Eigen::AlignedBox3d roi;      // in the aligned frame
   double scale_m_per_unit = 1.0;
+  bool scale_known = false;  // from the options, the camera height, or the input dataset
 
   nlohmann::json ToJson() const;
 };

@@ -135,15 +135,17 @@ TEST(PhotoReconstruct, SemanticFusionWithoutScoresIsAnOptionError) {
   EXPECT_NE(why.find("--network"), std::string::npos) << why;
 }
 
-TEST(PhotoReconstruct, OnlyMetricPosesKeepTheDepthNoiseModel) {
-  // The rule of PhotoReconstructOptions::depth_sigma_in_scene_units: a
-  // noise model in metres needs poses in metres.
-  EXPECT_FALSE(PosesAreMetric("colmap-bin", 1.0));  // SfM: arbitrary units
-  EXPECT_FALSE(PosesAreMetric("colmap-text", 1.0));
-  EXPECT_FALSE(PosesAreMetric("", 1.0));
-  EXPECT_TRUE(PosesAreMetric("colmap-bin", 0.25));  // scale set by the scene frame
-  EXPECT_TRUE(PosesAreMetric("strecha", 1.0));
-  EXPECT_TRUE(PosesAreMetric("middlebury", 1.0));
+TEST(PhotoReconstruct, TheDepthNoiseModelNeedsAKnownScale) {
+  // The rule of PhotoReconstructOptions::depth_sigma_in_scene_units: a noise
+  // model in metres is converted to the scene's units, or off without a scale.
+  const double k = 0.0005;
+  Dataset d;  // SfM poses: arbitrary units
+  EXPECT_EQ(DepthSigmaInSceneUnits(k, d), 0.0);
+  d.scale_known = true;  // metric cameras (Strecha, Middlebury, synthetic)
+  EXPECT_EQ(DepthSigmaInSceneUnits(k, d), k);
+  // 0.25 m per unit: a point 8 units (2 m) away has σ = k·(2 m)² = 4k m = 16k units.
+  d.scale_m_per_unit = 0.25;
+  EXPECT_NEAR(DepthSigmaInSceneUnits(k, d) * 8.0 * 8.0, 16.0 * k, 1e-15);
 }
 
 TEST(PhotoReconstruct, DetectsWhatItWasGiven) {

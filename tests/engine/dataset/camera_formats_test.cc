@@ -70,6 +70,7 @@ TEST(MiddleburyTest, ReadsPAsKRt) {
   const Dataset d = ReadMiddlebury(dir / "x_par.txt");
   ASSERT_EQ(d.views.size(), 2u);
   ASSERT_EQ(d.cameras.size(), 1u);  // same K and size: one shared camera
+  EXPECT_TRUE(d.scale_known);       // the cameras are in metres
   const Camera& cam = d.CameraOf(d.views[0]);
   EXPECT_EQ(cam.model, CameraModel::kPinhole);
   EXPECT_EQ(cam.width, 640);
@@ -211,6 +212,7 @@ TEST(StrechaTest, ReadsCameraToWorldRotationAndCentre) {
   WriteBytes(dir / "gt_dense_cameras/0000.jpg.camera", CameraFile(kK, "0 0 0", SampleR(), c, 640, 480));
   const Dataset d = ReadStrecha(dir.path());
   ASSERT_EQ(d.views.size(), 1u);
+  EXPECT_TRUE(d.scale_known);  // the cameras are in metres
   const View& v = d.views[0];
   EXPECT_EQ(v.name, "0000.jpg");
   EXPECT_EQ(v.image_path, dir / "images" / "0000.jpg");

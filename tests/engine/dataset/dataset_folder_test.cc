@@ -1,5 +1,6 @@
 // semrec dataset folders, COLMAP workspaces, LoadDataset's detection and DescribeDataset.
 #include <filesystem>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -56,6 +57,7 @@ TEST(SemrecDatasetTest, RoundTripWithMaps) {
   d.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -2, -3), Eigen::Vector3d(1, 2, 3.5));
   d.up = Eigen::Vector3d(0, 0, 1);
   d.scale_m_per_unit = 0.25;
+  d.scale_known = true;
   d.image_dir = dir / "images";
   WriteSemrecDataset(d, dir.path());
   EXPECT_TRUE(IsSemrecDataset(dir.path()));
@@ -71,6 +73,7 @@ TEST(SemrecDatasetTest, RoundTripWithMaps) {
   ASSERT_TRUE(r.up.has_value());
   EXPECT_EQ(*r.up, *d.up);
   EXPECT_EQ(r.scale_m_per_unit, 0.25);
+  EXPECT_TRUE(r.scale_known);
   EXPECT_EQ(r.cameras, d.cameras);
   ASSERT_EQ(r.views.size(), 3u);
   EXPECT_EQ(r.views[0].image_path, dir / "images/sub/img1.png");
@@ -86,6 +89,24 @@ TEST(SemrecDatasetTest, RoundTripWithMaps) {
   const Dataset rb = ReadSemrecDataset(dir / "b");
   EXPECT_TRUE(rb.roi.isEmpty());
   EXPECT_FALSE(rb.up.has_value());
+  // An unknown scale stays unknown, even at a value other than 1 (a COLMAP
+  // model converted as it is has 1 and no scale).
+  d.scale_known = false;
+  WriteSemrecDataset(d, dir / "c");
+  EXPECT_FALSE(ReadSemrecDataset(dir / "c").scale_known);
+  // Files written before the field: metric camera formats, or a scale set
+  // other than 1, had a known scale.
+  for (const auto& [format, scale, known] :
+       {std::tuple{"strecha", 1.0, true}, std::tuple{"middlebury", 1.0, true},
+        std::tuple{"colmap-bin", 1.0, false}, std::tuple{"colmap-bin", 0.25, true}}) {
+    const fs::path file = dir / "c" / "dataset.json";
+    nlohmann::json j = nlohmann::json::parse(ReadFileToString(file));
+    j.erase("scale_known");
+    j["source_format"] = format;
+    j["scale_m_per_unit"] = scale;
+    WriteBytes(file, j.dump());
+    EXPECT_EQ(ReadSemrecDataset(dir / "c").scale_known, known) << format << " " << scale;
+  }
 }
 
 TEST(SemrecDatasetTest, BadJsonNamesFileAndKey) {
@@ -101,6 +122,7 @@ TEST(SemrecDatasetTest, BadJsonNamesFileAndKey) {
   for (const Case& c : std::vector<Case>{
            {"semrec_dataset_version", 99, "99"},
            {"scale_m_per_unit", -1.0, "scale_m_per_unit"},
+           {"scale_known", "yes", "scale_known"},
            {"up", {0, 0}, "'up'"},
            {"roi", {{"min", {1, 1, 1}}, {"max", {0, 0, 0}}}, "exceeds max"},
            {"maps", 3, "'maps'"},

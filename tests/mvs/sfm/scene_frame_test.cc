@@ -84,6 +84,7 @@ TEST(SceneFrame, GroundPlaneGivesUpMoreExactlyThanTiltedCameras) {
   EXPECT_LT(AngleDeg(f.up_input, scene.true_up_input), 0.5);
   EXPECT_GT(f.ground_support, 0.2);
   EXPECT_NEAR(f.scale_m_per_unit, 1.0 / scene.unit_per_m, 0.02 / scene.unit_per_m);
+  EXPECT_TRUE(f.scale_known);
 }
 
 TEST(SceneFrame, WithoutGroundTheCameraAxesAreUsed) {
