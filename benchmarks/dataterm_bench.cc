@@ -25,6 +25,7 @@
 
 #include "dataterms/tsdf.h"
 #include "dataterms/unary_volume.h"
+#include "dataterms/view_evidence.h"
 #include "dataterms/voxel_projection.h"
 #include "engine/core/log.h"
 #include "engine/dataset/load_dataset.h"
@@ -135,6 +136,22 @@ void BM_ProjectOnly(benchmark::State& state) {
   Report(state, dataset, spec);
 }
 BENCHMARK(BM_ProjectOnly)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The other floor: reading every view's depth and score maps and turning
+// them into per-pixel evidence (PrepareViewEvidence, views in parallel as the
+// batches load them), no grid.
+void BM_PrepareEvidence(benchmark::State& state) {
+  const Dataset& dataset = DemoDataset();
+  DataTermOptions options;  // semantic
+  const int n = static_cast<int>(dataset.views.size());
+  for (auto _ : state) {
+    std::vector<ViewEvidence> evidence(static_cast<size_t>(n));
+    tbb::parallel_for(0, n, [&](int v) { evidence[v] = PrepareViewEvidence(dataset, dataset.views[v], options); });
+    benchmark::DoNotOptimize(evidence.data());
+  }
+  ReportRays(state, dataset);
+}
+BENCHMARK(BM_PrepareEvidence)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Tsdf(benchmark::State& state) {
   const Dataset& dataset = DemoDataset();

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include <fmt/format.h>
@@ -60,35 +62,69 @@ void CheckSize(const FloatImage& map, const Camera& cam, const std::filesystem::
                                  map.width, map.height, cam.width, cam.height));
 }
 
+// −ln q for q in (0, 1] (float; finite q > 0 only): q = m·2^e with m in
+// [√½, √2), ln m = 2·atanh(s) with s = (m − 1)/(m + 1), |s| ≤ 0.172, summed to
+// s⁹ (the next term is below 1e-9). Written without branches or calls so
+// that the loop over a view's probabilities vectorises (libm's logf is a call
+// per value: 12 % of preparing the demo's views, perf, 21 Dec). Every float q
+// in [e^-4, 1] (below, the clamp decides) is within 2.51 float spacings of
+// −ln q, libm's logf within 0.79 (measured over all of them; test
+// ViewEvidence.ClassCostsMatchTheLogarithm); the same on every thread.
+inline float NegLog(float q) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &q, sizeof bits);
+  int e = static_cast<int>(bits >> 23) - 127;
+  bits = (bits & 0x007fffffu) | 0x3f800000u;  // m in [1, 2)
+  float m;
+  std::memcpy(&m, &bits, sizeof m);
+  const bool high = m > 1.41421356f;
+  m = high ? 0.5f * m : m;
+  e += high ? 1 : 0;
+  const float s = (m - 1.0f) / (m + 1.0f), s2 = s * s;
+  const float series = s * (2.0f + s2 * (2.0f / 3 + s2 * (2.0f / 5 + s2 * (2.0f / 7 + s2 * (2.0f / 9)))));
+  return -(static_cast<float>(e) * 0.693147181f + series);
+}
+
 // Per pixel: channel probabilities summed per label, renormalized, σ = −log p
-// clamped. In float (logf): the costs are stored as float anyway (preparing
-// the demo's 24 views on one thread, reading included: 377 ms with double
-// logarithms, 343 ms with these; measured once with a scratch timer).
+// clamped (docs/dataterms.md). Three passes over the view: the probabilities
+// per pixel, their logarithms over the whole view at once (NegLog, a
+// vectorised loop), then free space's cost and the sky cost per pixel.
 void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_map, int num_labels,
                     const DataTermOptions& options, const std::filesystem::path& path,
                     ViewEvidence* ev) {
   const size_t pixels = static_cast<size_t>(ev->width) * ev->height;
-  ev->class_cost.assign(pixels * num_labels, 0.0f);
-  ev->sky_cost.assign(pixels, 0.0f);
   const int channels = scores.channels();
-  std::vector<float> p(num_labels);
-  const float clamp = static_cast<float>(options.class_cost_clamp);
-  const float mix = static_cast<float>(options.free_class_cost_mix);
-  const float sky_weight = static_cast<float>(options.sky_weight);
-  const auto cost = [clamp](float q) { return q > 0 ? std::min(-std::log(q), clamp) : clamp; };
+  // Every value must be a probability: one flag over the map, the message from a second look.
+  const float* data = scores.data.data();
+  const size_t count = scores.data.size();
+  int bad = 0;  // an int, not a bool, so that the loop vectorises
+  for (size_t k = 0; k < count; ++k)
+    bad |= static_cast<int>(!(data[k] >= 0.0f)) | static_cast<int>(!(data[k] <= std::numeric_limits<float>::max()));
+  if (bad != 0) {
+    for (size_t k = 0; k < scores.data.size(); ++k) {
+      const float v = scores.data[k];
+      if (std::isfinite(v) && v >= 0) continue;
+      const size_t i = k / channels;
+      throw ValueError(fmt::format("{}: pixel ({}, {}) channel '{}' = {} is not a probability",
+                                   path.string(), i % ev->width, i / ev->width,
+                                   scores.channel_names[k % channels], v));
+    }
+  }
+  // Pass 1: q[l] = p_l for the occupied labels and q[0] = p_sky, per pixel
+  // (1 where the pixel has no class mass: its costs end up 0).
+  const int n = num_labels;
+  ev->class_cost.resize(pixels * n);
+  ev->sky_cost.assign(pixels, 0.0f);
+  std::vector<std::uint8_t> has_mass(pixels), sky_wins(pixels);
+  std::vector<float> p(n);
   for (size_t i = 0; i < pixels; ++i) {
     std::fill(p.begin(), p.end(), 0.0f);
     float sky = 0.0f, total = 0.0f;
     const float* in = &scores.data[i * channels];
     for (int c = 0; c < channels; ++c) {
-      const float v = in[c];
-      if (!std::isfinite(v) || v < 0) {
-        throw ValueError(fmt::format("{}: pixel ({}, {}) channel '{}' = {} is not a probability",
-                                     path.string(), i % ev->width, i / ev->width,
-                                     scores.channel_names[c], v));
-      }
       const int target = channel_map[c];
       if (target == kIgnoredChannel) continue;
+      const float v = in[c];
       total += v;
       if (target == kSkyChannel) {
         sky += v;
@@ -96,26 +132,53 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
         p[target] += v;
       }
     }
-    float* sigma = &ev->class_cost[i * num_labels];
-    if (total <= 0) continue;  // all mass on ignored classes: no class evidence
+    float* q = &ev->class_cost[i * n];
+    has_mass[i] = total > 0;
+    if (total <= 0) {  // all mass on ignored classes: no class evidence
+      std::fill(q, q + n, 1.0f);
+      continue;
+    }
     const float inv_total = 1.0f / total;
-    float sum_occupied = 0.0f, min_occupied = std::numeric_limits<float>::infinity();
     float best_occupied_p = 0.0f;
-    for (int l = 1; l < num_labels; ++l) {
-      const float pl = p[l] * inv_total;
-      const float s = cost(pl);
-      sigma[l] = s;
-      sum_occupied += s;
-      min_occupied = std::min(min_occupied, s);
-      best_occupied_p = std::max(best_occupied_p, pl);
+    for (int l = 1; l < n; ++l) {
+      q[l] = p[l] * inv_total;
+      best_occupied_p = std::max(best_occupied_p, q[l]);
     }
-    if (num_labels > 1) {
-      const float mean = sum_occupied / static_cast<float>(num_labels - 1);
+    q[0] = sky * inv_total;
+    sky_wins[i] = q[0] > best_occupied_p;
+  }
+  // Pass 2: costs min(−log q, clamp); q = 0 costs the clamp.
+  const float clamp = static_cast<float>(options.class_cost_clamp);
+  float* q = ev->class_cost.data();
+  const size_t values = pixels * n;
+  for (size_t k = 0; k < values; ++k) {
+    const float v = q[k];
+    const float c = NegLog(v > 0.0f ? v : 1.0f);
+    q[k] = v > 0.0f ? std::min(c, clamp) : clamp;
+  }
+  // Pass 3: σ_0 from the occupied costs, and the sky cost from q[0]'s.
+  const float mix = static_cast<float>(options.free_class_cost_mix);
+  const float sky_weight = static_cast<float>(options.sky_weight);
+  for (size_t i = 0; i < pixels; ++i) {
+    float* sigma = &ev->class_cost[i * n];
+    if (!has_mass[i]) {
+      std::fill(sigma, sigma + n, 0.0f);
+      continue;
+    }
+    const float sky_cost = sigma[0];
+    float sum_occupied = 0.0f, min_occupied = std::numeric_limits<float>::infinity();
+    for (int l = 1; l < n; ++l) {
+      sum_occupied += sigma[l];
+      min_occupied = std::min(min_occupied, sigma[l]);
+    }
+    if (n > 1) {
+      const float mean = sum_occupied / static_cast<float>(n - 1);
       sigma[0] = min_occupied + mix * (mean - min_occupied);
+    } else {
+      sigma[0] = 0.0f;
     }
-    const float p_sky = sky * inv_total;
-    if (p_sky > best_occupied_p) {
-      ev->sky_cost[i] = sky_weight * std::min(0.0f, cost(p_sky) - min_occupied);
+    if (sky_wins[i]) {
+      ev->sky_cost[i] = sky_weight * std::min(0.0f, sky_cost - min_occupied);
       ++ev->stats.sky;
     }
   }

@@ -1,5 +1,6 @@
 // Data terms against hand-computed costs on single rays and a plane.
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 
 #include "dataterms/tsdf.h"
 #include "dataterms/unary_volume.h"
+#include "dataterms/view_evidence.h"
 #include "engine/core/errors.h"
 #include "engine/image/exr_io.h"
 #include "engine/image/map_io.h"
@@ -410,6 +412,76 @@ TEST(DataTerms, NoViewsGiveZeroCostsAndAnUnobservedTsdf) {
   const TsdfVolume tsdf = IntegrateTsdf(scene.dataset, scene.spec, options);
   for (float t : tsdf.tsdf) ASSERT_EQ(t, 1.0f);
   for (float w : tsdf.weight) ASSERT_EQ(w, 0.0f);
+}
+
+// σ = min(−ln p, clamp) over the whole range of p, against the double
+// logarithm of the same renormalized float probabilities.
+TEST(ViewEvidence, ClassCostsMatchTheLogarithm) {
+  PlaneScene scene(2.0, 64, 64);
+  const Camera& cam = scene.dataset.cameras.at(1);
+  FloatImage scores(cam.width, cam.height, {"sky", "ground", "building", "vegetation", "clutter"});
+  const int pixels = cam.width * cam.height;
+  for (int i = 0; i < pixels; ++i) {
+    // p from 1 down to e^-5 (below the clamp's e^-4), exact 1 and 0, and,
+    // densely, [0.70, 0.72]: around √½, where the series is summed farthest.
+    const float p = i == 0   ? 1.0f
+                    : i == 1 ? 0.0f
+                    : i % 2  ? 0.70f + 0.02f * static_cast<float>(i) / pixels
+                             : std::exp(-5.0f * static_cast<float>(i) / pixels);
+    float* px = &scores.data[static_cast<size_t>(i) * 5];
+    px[0] = 0.0f;
+    px[1] = p;
+    px[2] = 1.0f - p;
+    px[3] = px[4] = 0.0f;
+  }
+  scene.dataset.views[0].scores_path = scene.dir / "v.scores.exr";
+  WriteExr(scene.dataset.views[0].scores_path, scores);
+  DataTermOptions options;
+  const ViewEvidence ev = PrepareViewEvidence(scene.dataset, scene.dataset.views[0], options);
+  const double clamp = options.class_cost_clamp;
+  const auto expected = [&](float p, float total) {
+    const float q = p / total;  // as the term renormalizes
+    return q > 0 ? std::min(-std::log(static_cast<double>(q)), clamp) : clamp;
+  };
+  // In units of the float spacing at the exact value: 2.6 (every float p in
+  // [e^-4, 1] is within 2.51 of them, measured; a series one term short is
+  // off by up to 3.2, around √½).
+  double worst_ulp = 0;
+  for (int i = 0; i < pixels; ++i) {
+    const float* px = &scores.data[static_cast<size_t>(i) * 5];
+    const float total = px[1] + px[2];
+    for (int l : {1, 2}) {
+      const double want = expected(px[l], total);
+      const double got = ev.class_cost[static_cast<size_t>(i) * 5 + l];
+      const float w = static_cast<float>(want);
+      const double ulp = std::max(std::nextafter(w, INFINITY) - w, std::numeric_limits<float>::denorm_min());
+      worst_ulp = std::max(worst_ulp, std::fabs(got - want) / ulp);
+      ASSERT_LE(std::fabs(got - want), 2.6 * ulp) << "pixel " << i << " label " << l << " p " << px[l];
+    }
+    for (int l : {3, 4}) ASSERT_EQ(ev.class_cost[static_cast<size_t>(i) * 5 + l], clamp);
+  }
+  RecordProperty("worst_ulp", std::to_string(worst_ulp));
+}
+
+TEST(ViewEvidence, ValuesThatAreNotProbabilitiesNameThePixelAndChannel) {
+  for (const float bad : {-0.25f, std::numeric_limits<float>::quiet_NaN(),
+                          std::numeric_limits<float>::infinity()}) {
+    PlaneScene scene(2.0);
+    const Camera& cam = scene.dataset.cameras.at(1);
+    FloatImage scores(cam.width, cam.height, {"sky", "ground", "building", "vegetation", "clutter"}, 0.2f);
+    scores.at(5, 3, 2) = bad;
+    scene.dataset.views[0].scores_path = scene.dir / "v.scores.exr";
+    WriteExr(scene.dataset.views[0].scores_path, scores);
+    try {
+      PrepareViewEvidence(scene.dataset, scene.dataset.views[0], DataTermOptions{});
+      FAIL() << bad;
+    } catch (const ValueError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("v.scores.exr"), std::string::npos) << what;
+      EXPECT_NE(what.find("pixel (5, 3)"), std::string::npos) << what;
+      EXPECT_NE(what.find("'building'"), std::string::npos) << what;
+    }
+  }
 }
 
 TEST(DataTerms, BadMapsFailNamingTheFile) {
