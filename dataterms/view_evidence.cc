@@ -111,11 +111,13 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
     }
   }
   // Pass 1: q[l] = p_l for the occupied labels and q[0] = p_sky, per pixel
-  // (1 where the pixel has no class mass: its costs end up 0).
+  // (1 where the pixel has no class mass: −ln 1 = 0, so its costs, and its
+  // free cost from them, are 0 without a case of their own, and sky does not
+  // win there).
   const int n = num_labels;
   ev->class_cost.resize(pixels * n);
   ev->sky_cost.assign(pixels, 0.0f);
-  std::vector<std::uint8_t> has_mass(pixels), sky_wins(pixels);
+  std::vector<std::uint8_t> sky_wins(pixels, 0);
   std::vector<float> p(n);
   for (size_t i = 0; i < pixels; ++i) {
     std::fill(p.begin(), p.end(), 0.0f);
@@ -133,7 +135,6 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
       }
     }
     float* q = &ev->class_cost[i * n];
-    has_mass[i] = total > 0;
     if (total <= 0) {  // all mass on ignored classes: no class evidence
       std::fill(q, q + n, 1.0f);
       continue;
@@ -161,10 +162,6 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
   const float sky_weight = static_cast<float>(options.sky_weight);
   for (size_t i = 0; i < pixels; ++i) {
     float* sigma = &ev->class_cost[i * n];
-    if (!has_mass[i]) {
-      std::fill(sigma, sigma + n, 0.0f);
-      continue;
-    }
     const float sky_cost = sigma[0];
     float sum_occupied = 0.0f, min_occupied = std::numeric_limits<float>::infinity();
     for (int l = 1; l < n; ++l) {

@@ -463,6 +463,39 @@ TEST(ViewEvidence, ClassCostsMatchTheLogarithm) {
   RecordProperty("worst_ulp", std::to_string(worst_ulp));
 }
 
+// A pixel whose whole mass is on ignored classes says nothing about classes
+// (costs 0, no sky); beside it, the ignored channel only drops out of the
+// renormalization.
+TEST(ViewEvidence, IgnoredClassesOnlyDropOut) {
+  PlaneScene scene(2.0);
+  ExternalClass void_class;
+  void_class.name = "void";
+  void_class.target = ExternalTarget::kIgnore;
+  scene.dataset.labels.MapExternal(void_class);
+  const Camera& cam = scene.dataset.cameras.at(1);
+  FloatImage scores(cam.width, cam.height, {"sky", "ground", "building", "vegetation", "clutter", "void"}, 0.0f);
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      if (x < cam.width / 2) {
+        scores.at(x, y, 5) = 1.0f;  // all on void
+      } else {
+        scores.at(x, y, 1) = 0.3f;  // ground 0.3, building 0.3, void 0.4
+        scores.at(x, y, 2) = 0.3f;
+        scores.at(x, y, 5) = 0.4f;
+      }
+    }
+  scene.dataset.views[0].scores_path = scene.dir / "v.scores.exr";
+  WriteExr(scene.dataset.views[0].scores_path, scores);
+  const ViewEvidence ev = PrepareViewEvidence(scene.dataset, scene.dataset.views[0], DataTermOptions{});
+  const double clamp = DataTermOptions{}.class_cost_clamp;
+  for (int l = 0; l < 5; ++l) EXPECT_EQ(ev.ClassCost(2, 3, l), 0.0f) << l;
+  EXPECT_EQ(ev.sky_cost[3 * cam.width + 2], 0.0f);
+  EXPECT_EQ(ev.stats.sky, 0);
+  EXPECT_NEAR(ev.ClassCost(12, 3, 1), std::log(2.0), 1e-6);  // 0.3 / 0.6
+  EXPECT_NEAR(ev.ClassCost(12, 3, 2), std::log(2.0), 1e-6);
+  EXPECT_EQ(ev.ClassCost(12, 3, 3), clamp);
+}
+
 TEST(ViewEvidence, ValuesThatAreNotProbabilitiesNameThePixelAndChannel) {
   for (const float bad : {-0.25f, std::numeric_limits<float>::quiet_NaN(),
                           std::numeric_limits<float>::infinity()}) {
