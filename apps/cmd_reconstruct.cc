@@ -162,6 +162,15 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--planes", ph.stereo.num_planes, "Photos: stereo planes per sweep direction")
       ->capture_default_str();
   sub->add_option("--neighbors", ph.stereo.num_neighbors, "Photos: stereo neighbour views")->capture_default_str();
+  sub->add_flag("!--no-fill", ph.fill.enabled, "Photos: keep the stereo depth holes (no fill inside class segments)");
+  sub->add_option("--fill-residual", ph.fill.max_rel_residual,
+                  "Photos: largest relative depth error of a fill plane's support")
+      ->capture_default_str();
+  sub->add_option("--fill-passes", ph.fill.passes, "Photos: fill passes (tile and radius double each pass)")
+      ->capture_default_str();
+  sub->add_option("--fill-confidence", ph.fill.confidence_scale,
+                  "Photos: a filled pixel's confidence relative to its support's")
+      ->capture_default_str();
   sub->add_option("--dataterm", opts->dataterm, "tsdf, tvflux or semantic")
       ->check(CLI::IsMember({"tsdf", "tvflux", "semantic"}))
       ->capture_default_str();

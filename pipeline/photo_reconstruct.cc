@@ -73,6 +73,17 @@ json ScoresSignature(const ScoreOptions& s) {
           {"label_confidence", s.label_confidence}, {"half_float", s.half_float}};
 }
 
+json FillSignature(const DepthFillOptions& f) {
+  return {{"tile_px", f.tile_px},
+          {"radius_px", f.radius_px},
+          {"passes", f.passes},
+          {"min_support", f.min_support},
+          {"max_rel_residual", f.max_rel_residual},
+          {"min_inlier_share", f.min_inlier_share},
+          {"max_extrapolation", f.max_extrapolation},
+          {"confidence_scale", f.confidence_scale}};
+}
+
 bool HasScoreSource(const ScoreOptions& s) {
   return !s.model.empty() || !s.from_labels.empty() || !s.from_scores.empty();
 }
@@ -131,6 +142,7 @@ bool PhotoReconstructOptions::Check(std::string* why) const {
     return fail(fmt::format("max_image_size_px = {} must be 0 (keep) or >= 64", max_image_size_px));
   if (!scene.Check(&sub)) return fail(sub);
   if (!stereo.Check(&sub)) return fail("stereo: " + sub);
+  if (!fill.Check(&sub)) return fail(sub);
   if (HasScoreSource(scores) && !scores.Check(&sub)) return fail("scores: " + sub);
   if (!fusion.Check(&sub)) return fail(sub);
   if (fusion.dataterm.kind == DataTermKind::kSemantic && !HasScoreSource(scores))
@@ -273,6 +285,35 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     ws.MarkStageDone("scores", scores_sig, seconds["scores"].get<double>());
   }
 
+  // fill: into WS/filled, so the stereo maps stay as they were measured.
+  const bool fill = o.fill.enabled && HasScoreSource(o.scores);
+  const fs::path filled_dir = ws.filled_dir();
+  if (!fill) {
+    seconds["fill"] = "off";
+    if (ws.Stages().contains("fill")) {
+      ws.ForgetFrom("fill");  // the fused model was made from filled maps
+      std::error_code ec;
+      fs::remove_all(filled_dir, ec);
+    }
+  } else if (const json fill_sig = FillSignature(o.fill); ws.StageDone("fill", fill_sig)) {
+    seconds["fill"] = "cached";
+  } else {
+    CheckCancel(o.cancel_flag, "fill");
+    ws.ForgetFrom("fill");
+    std::error_code ec;
+    fs::remove_all(filled_dir, ec);  // maps of other depths, scores or options are stale
+    const auto start = std::chrono::steady_clock::now();
+    const Dataset d = ReadSemrecDataset(ws.dataset_dir());
+    Progress progress("depth fill", d.views.size());
+    const DepthFillStats s = FillDepthMaps(d, filled_dir, o.fill, &progress);
+    progress.Finish();
+    const double px = std::max<double>(1.0, static_cast<double>(s.pixels));
+    SEMREC_LOG_INFO("depth fill: {:.1f}% of the pixels measured, {:.1f}% filled ({} of {} holes of occupied "
+                    "classes)", 100.0 * s.measured / px, 100.0 * s.filled / px, s.filled, s.holes);
+    seconds["fill"] = Since(start);
+    ws.MarkStageDone("fill", fill_sig, seconds["fill"].get<double>());
+  }
+
   result.dataset = ReadSemrecDataset(ws.dataset_dir());
   ReconstructOptions fusion_options = o.fusion;
   if (!o.depth_sigma_in_scene_units && fusion_options.dataterm.depth_sigma_per_m2 > 0) {
@@ -306,6 +347,14 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     // Views stereo could not match (no neighbour) carry no evidence: fuse the others.
     Dataset fused = result.dataset;
     std::erase_if(fused.views, [](const View& v) { return v.depth_path.empty(); });
+    if (fill) {
+      for (View& v : fused.views) {
+        const fs::path depth = SemrecMapPath(filled_dir, MapKind::kDepth, v.name);
+        if (!fs::exists(depth)) continue;  // a view without scores: its measured maps
+        v.depth_path = depth;
+        v.confidence_path = SemrecMapPath(filled_dir, MapKind::kConfidence, v.name);
+      }
+    }
     if (fused.views.size() < result.dataset.views.size())
       SEMREC_LOG_WARN("fusion: {} of {} views have no depth map and are left out",
                       result.dataset.views.size() - fused.views.size(), result.dataset.views.size());

@@ -8,6 +8,7 @@
 //            (mvs/sfm/posed_dataset.h)
 //   depth    plane-sweep depth + confidence maps (mvs/stereo/depth_maps.h)
 //   scores   class scores from an ONNX network or imports (mvs/scores/score_maps.h)
+//   fill     depth holes filled inside class segments (mvs/stereo/depth_fill.h)
 //   fusion   data term, solve, meshes and slice previews (pipeline/reconstruct.h)
 // A stage runs again when its options' signature changed (and then all later
 // stages too); `semrec reconstruct WS` continues an existing workspace.
@@ -28,6 +29,7 @@
 #include "mvs/scores/score_maps.h"
 #include "mvs/sfm/colmap_runner.h"
 #include "mvs/sfm/scene_frame.h"
+#include "mvs/stereo/depth_fill.h"
 #include "mvs/stereo/plane_sweep_options.h"
 #include "pipeline/reconstruct.h"
 
@@ -53,6 +55,9 @@ struct PhotoReconstructOptions {
   // Class scores: scores.model (network description) or an import; may stay
   // empty only when the fusion data term needs no scores (tsdf, tvflux).
   ScoreOptions scores;
+  // Depth fill inside class segments before the fusion (needs class scores;
+  // skipped without them or when fill.enabled is false).
+  DepthFillOptions fill;
   // The fusion (data term, prior, grid, solver, outputs).
   ReconstructOptions fusion;
   // The fusion's depth noise model σ(d) = fusion.dataterm.depth_sigma_per_m2 · d²

@@ -28,7 +28,7 @@ fs::path Canonical(const fs::path& p) {
 }  // namespace
 
 const std::vector<std::string>& PhotoWorkspace::StageOrder() {
-  static const std::vector<std::string> order = {"poses", "dataset", "depth", "scores", "fusion"};
+  static const std::vector<std::string> order = {"poses", "dataset", "depth", "scores", "fill", "fusion"};
   return order;
 }
 

@@ -5,6 +5,7 @@
 //   WS/colmap/          COLMAP workspace: database.db, sparse/, undistorted/, steps.json, logs/
 //   WS/dataset/         semrec dataset: dataset.json, sparse/, images/, scene_frame.json,
 //                       depth/, confidence/, scores/
+//   WS/filled/          depth/, confidence/ after the depth fill (mvs/stereo/depth_fill.h)
 //   WS/model/           the fused model: labels.vdb, meshes/, slices/*.png, summary.json
 // Both JSON files are written atomically; a stage is listed in stages.json only
 // once all its outputs are written, so an interrupted or failed run leaves a
@@ -42,6 +43,7 @@ class PhotoWorkspace {
   const std::filesystem::path& model() const { return model_; }
   std::filesystem::path colmap_dir() const { return root_ / "colmap"; }
   std::filesystem::path dataset_dir() const { return root_ / "dataset"; }
+  std::filesystem::path filled_dir() const { return root_ / "filled"; }
   std::filesystem::path model_dir() const { return root_ / "model"; }
 
   // True when stages.json lists `stage` with this option signature.
@@ -54,7 +56,7 @@ class PhotoWorkspace {
   // stages.json as read now.
   nlohmann::json Stages() const;
 
-  // The stages in order: poses, dataset, depth, scores, fusion.
+  // The stages in order: poses, dataset, depth, scores, fill, fusion.
   static const std::vector<std::string>& StageOrder();
 
  private:

@@ -1,7 +1,9 @@
 # mvs/stereo: multi-view plane-sweep stereo (docs/stereo.md): neighbour views,
-# depth ranges, ZNCC costs, the sweep, filters and the per-dataset driver.
+# depth ranges, ZNCC costs, the sweep, filters, the per-dataset driver and the
+# depth fill inside class segments.
 list(APPEND SEMREC_MVS_SOURCES
   stereo/depth_accuracy.cc
+  stereo/depth_fill.cc
   stereo/depth_filters.cc
   stereo/depth_maps.cc
   stereo/plane_sweep.cc
@@ -12,6 +14,7 @@ list(APPEND SEMREC_MVS_SOURCES
   stereo/zncc_cv.h)  # internal: includes OpenCV, not installed
 list(APPEND SEMREC_MVS_HEADERS
   stereo/depth_accuracy.h
+  stereo/depth_fill.h
   stereo/depth_filters.h
   stereo/depth_maps.h
   stereo/plane_sweep.h

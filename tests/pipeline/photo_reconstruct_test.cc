@@ -10,9 +10,13 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
 #include "engine/dataset/colmap_model.h"
+#include "engine/dataset/semrec_dataset.h"
 #include "engine/image/label_png_io.h"
+#include "engine/image/map_io.h"
+#include "engine/synth/synth.h"
 #include "pipeline/photo_workspace.h"
 #include "tests/mvs/sfm/fake_colmap.h"
+#include "tests/mvs/stereo/textured_plane.h"
 #include "tests/support/test_support.h"
 
 namespace semrec {
@@ -124,6 +128,92 @@ TEST(PhotoReconstruct, TooFewRegisteredImagesFailClearly) {
   } catch (const ValueError& e) {
     EXPECT_NE(std::string(e.what()).find("other"), std::string::npos) << e.what();
   }
+}
+
+// Pixels with a depth, over every map of `dir`/depth.
+std::int64_t PixelsWithDepth(const Dataset& d, const fs::path& root) {
+  std::int64_t n = 0;
+  for (const View& v : d.views) {
+    const fs::path p = SemrecMapPath(root, MapKind::kDepth, v.name);
+    if (!fs::exists(p)) continue;
+    for (float z : ReadDepthMap(p).data) n += z > 0 ? 1 : 0;
+  }
+  return n;
+}
+
+TEST(PhotoReconstruct, FillStageRunsBeforeTheFusionAndOffFusesAgain) {
+  // Given poses (four views of a textured plane, a semrec dataset), stereo,
+  // imported labels as scores, then the fill stage; no COLMAP needed.
+  testing::ScratchDir dir;
+  const fs::path given = dir / "planes";
+  using testing::PoseAt;
+  using testing::TestCamera;
+  using testing::TexturedPlane;
+  const TexturedPlane plane = TexturedPlane::Make({0.1, 0, 1}, {0, 0, 5}, 21);
+  Dataset d;
+  d.cameras[1] = TestCamera(160, 120);
+  d.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-4, -4, 3), Eigen::Vector3d(4, 4, 8));
+  d.image_dir = given / "images";
+  d.scale_known = true;
+  fs::create_directories(d.image_dir);
+  fs::create_directories(dir / "labels");
+  const std::vector<double> xs = {0.0, 0.4, -0.4, 0.8};
+  for (size_t i = 0; i < xs.size(); ++i) {
+    View v;
+    v.image_id = static_cast<std::uint32_t>(i + 1);
+    v.camera_id = 1;
+    v.name = fmt::format("v{}.png", i);
+    v.cam_from_world = PoseAt({xs[i], 0, 0});
+    const StereoView sv = plane.Render(d.cameras[1], v.cam_from_world, nullptr);
+    LabelImage grey(160, 120), labels(160, 120, 2);  // every pixel "building"
+    for (int y = 0; y < 120; ++y)
+      for (int x = 0; x < 160; ++x)
+        grey.at(x, y) = static_cast<std::uint16_t>(std::lround(255 * sv.grey.at(x, y)));
+    WriteLabelPng(d.image_dir / v.name, grey, LabelPngBits::k8);
+    WriteLabelPng(dir / "labels" / v.name, labels, LabelPngBits::k8);
+    d.views.push_back(v);
+  }
+  WriteSemrecDataset(d, given);
+
+  PhotoReconstructOptions o;
+  o.model = given;
+  o.workspace = dir / "ws";
+  o.stereo.num_planes = 32;
+  o.stereo.best_k = 1;
+  o.scores.from_labels = dir / "labels";
+  o.stereo.min_depth_m = 3;  // the plane lies at z = 4.5..5.5 in every view
+  o.stereo.max_depth_m = 8;
+  o.fusion.dataterm.kind = DataTermKind::kSemantic;
+  o.fusion.grid.voxel_size_m = 0.5;
+  o.fusion.solver.max_iterations = 30;
+  o.fusion.checkpoint_interval = 0;
+  o.fusion.write_meshes = false;
+  o.fusion.write_slices = false;
+
+  const PhotoReconstructResult first = ReconstructPhotos(o);
+  ASSERT_TRUE(first.stage_seconds["fill"].is_number()) << first.stage_seconds.dump();
+  const Dataset ws_dataset = ReadSemrecDataset(dir / "ws" / "dataset");
+  const std::int64_t measured = PixelsWithDepth(ws_dataset, dir / "ws" / "dataset");
+  const std::int64_t filled = PixelsWithDepth(ws_dataset, dir / "ws" / "filled");
+  EXPECT_GT(measured, 0);
+  EXPECT_GT(filled, measured);  // the stereo holes on walls and ground got depths
+  const nlohmann::json stages = PhotoWorkspace::Open(o.workspace).Stages();
+  EXPECT_TRUE(stages.contains("fill"));
+
+  o.fill.enabled = false;  // the model was fused from filled maps: fuse again
+  const PhotoReconstructResult off = ReconstructPhotos(o);
+  EXPECT_EQ(off.stage_seconds["fill"], "off");
+  EXPECT_TRUE(off.stage_seconds["fusion"].is_number()) << off.stage_seconds.dump();
+  EXPECT_EQ(off.stage_seconds["depth"], "cached");
+  EXPECT_FALSE(fs::exists(dir / "ws" / "filled"));
+  EXPECT_EQ(ReconstructPhotos(o).stage_seconds["fusion"], "cached");
+
+  o.fill.enabled = true;
+  o.fill.max_rel_residual = 0.05;  // other fill options: fill and fuse again
+  const PhotoReconstructResult again = ReconstructPhotos(o);
+  EXPECT_TRUE(again.stage_seconds["fill"].is_number());
+  EXPECT_TRUE(again.stage_seconds["fusion"].is_number());
+  EXPECT_EQ(ReconstructPhotos(o).stage_seconds["fill"], "cached");
 }
 
 TEST(PhotoReconstruct, SemanticFusionWithoutScoresIsAnOptionError) {
