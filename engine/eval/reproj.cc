@@ -211,6 +211,7 @@ ReprojReport EvaluateReprojection(const LabeledVolume& result, const ReprojOptio
   r.confusion.assign(k, std::vector<std::int64_t>(k + 1, 0));
 
   const std::vector<std::int32_t> dense = result.ToDenseLabels();
+  const std::vector<LabelColor> colours = LabelColorTable(result.labels());
   Progress progress("reproj", (dataset.views.size() + options.view_stride - 1) / options.view_stride);
   for (size_t i = 0; i < dataset.views.size(); i += static_cast<size_t>(options.view_stride)) {
     const View& v = dataset.views[i];
@@ -222,6 +223,9 @@ ReprojReport EvaluateReprojection(const LabeledVolume& result, const ReprojOptio
                                           truth.width, truth.height, v.name, camera.width,
                                           camera.height));
     const LabelImage rendered = RenderVolumeLabels(dense, result.spec(), camera, v.cam_from_world);
+    if (!options.renders_dir.empty())
+      WriteLabelColorPng(options.renders_dir / fs::path(v.name).filename().replace_extension(".png"), rendered,
+                         colours);
     for (int y = 0; y < camera.height; ++y)
       for (int x = 0; x < camera.width; ++x) {
         const std::uint16_t id = truth.at(x, y);

@@ -9,6 +9,7 @@
 //   ReprojOptions o;  o.views = "camvid_0016E5/colmap_sparse";
 //   o.label_map = "camvid_labels.json";           // label-image ids -> semrec names
 //   ReprojReport r = EvaluateReprojection(result_volume, o);   // r.miou, r.iou[c]
+//   o.renders_dir = "renders";                    // also renders/<stem>.png per view
 #pragma once
 
 #include <cstdint>
@@ -48,6 +49,10 @@ struct ReprojOptions {
   // Maps the views' world into the result's (e.g. a photo workspace's z-up
   // frame, mvs ReadAlignedFromInput); unset = the same frame.
   std::optional<Rigid3d> result_from_views;
+  // When set, each evaluated view's render is also written here as
+  // <image stem>.png in the result's label colours (the picture to set beside
+  // the label image); empty = no pictures.
+  std::filesystem::path renders_dir;
   bool Check(std::string* why) const;
 };
 

@@ -150,9 +150,20 @@ TEST(ReprojEval, GtVolumeIntoItsOwnViewsIsNearlyPerfect) {
   EXPECT_DOUBLE_EQ(m.miou, predicted.miou);
   EXPECT_EQ(m.iou[3], 0.0);
   EXPECT_LT(m.miou, r.miou - 0.15);
-  // Every other view.
+  // Every other view, with the renders written as pictures: each one reads
+  // back (through the label colours) as the render itself.
   ro.view_stride = 2;
+  ro.renders_dir = dir / "renders";
   EXPECT_EQ(EvaluateReprojection(gt, ro).num_views, 3);
+  const std::vector<LabelColor> colours = LabelColorTable(gt.labels());
+  for (size_t i = 0; i < d.views.size(); ++i) {
+    const View& v = d.views[i];
+    const fs::path png = dir / "renders" / fs::path(v.name).replace_extension(".png");
+    ASSERT_EQ(fs::exists(png), i % 2 == 0) << png;
+    if (i % 2 != 0) continue;
+    const LabelImage picture = ReadLabelColorPng(png, colours);
+    EXPECT_EQ(picture.data, RenderVolumeLabels(dense, gt.spec(), d.CameraOf(v), v.cam_from_world).data) << v.name;
+  }
 }
 
 // Photos have label images but no 3D ground truth: without --gt, eval
