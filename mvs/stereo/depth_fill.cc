@@ -26,8 +26,10 @@ bool DepthFillOptions::Check(std::string* why) const {
     if (why) *why = std::move(m);
     return false;
   };
-  if (tile_px < 1) return fail(fmt::format("fill tile_px = {} must be >= 1", tile_px));
-  if (radius_px < 0) return fail(fmt::format("fill radius_px = {} must be >= 0", radius_px));
+  // Bounded so that tile_px · 2^(passes − 1) stays far from int overflow.
+  if (tile_px < 1 || tile_px > 1024) return fail(fmt::format("fill tile_px = {} must be in [1, 1024]", tile_px));
+  if (radius_px < 0 || radius_px > 1024)
+    return fail(fmt::format("fill radius_px = {} must be in [0, 1024]", radius_px));
   if (passes < 1 || passes > 8) return fail(fmt::format("fill passes = {} must be in [1, 8]", passes));
   if (min_support < 3) return fail(fmt::format("fill min_support = {} must be >= 3 (a plane)", min_support));
   if (!(max_rel_residual > 0 && max_rel_residual < 1))
@@ -203,6 +205,8 @@ void FillPass(const LabelImage& labels, const std::vector<float>& measured, cons
 DepthFillStats FillDepthInSegments(const LabelImage& labels, const DepthFillOptions& options, FloatImage* depth,
                                    FloatImage* confidence) {
   SEMREC_CHECK(depth != nullptr && depth->channels() == 1, "FillDepthInSegments needs a one-channel depth map");
+  std::string why;
+  if (!options.Check(&why)) throw ValueError(why);
   if (depth->width != labels.width || depth->height != labels.height)
     throw ValueError(fmt::format("depth fill: depth map is {}x{} but the label image {}x{}", depth->width,
                                  depth->height, labels.width, labels.height));

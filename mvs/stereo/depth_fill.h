@@ -78,7 +78,7 @@ LabelImage BestLabels(const FloatImage& scores, const LabelSet& labels, const st
 // Fills holes of `depth` (0 = missing) whose label is occupied (neither 0 nor
 // kNoLabel) as described above, and sets their confidence. `confidence` may
 // be empty (then 1 is taken for measured pixels and it stays empty).
-// ValueError when the sizes differ.
+// ValueError when the sizes differ or options.Check() fails.
 DepthFillStats FillDepthInSegments(const LabelImage& labels, const DepthFillOptions& options,
                                    FloatImage* depth, FloatImage* confidence);
 

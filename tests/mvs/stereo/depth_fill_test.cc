@@ -209,6 +209,11 @@ TEST(DepthFill, SizesThatDifferAreRejected) {
   std::string why;
   EXPECT_FALSE(bad.Check(&why));
   EXPECT_NE(why.find("min_support = 2"), std::string::npos) << why;
+  DepthFillOptions huge;
+  huge.tile_px = 1 << 28;  // would overflow once doubled over the passes
+  EXPECT_FALSE(huge.Check(&why));
+  EXPECT_NE(why.find("tile_px = 268435456"), std::string::npos) << why;
+  EXPECT_THROW(FillDepthInSegments(LabelImage(10, 10, kGround), huge, &depth, &conf), ValueError);
 }
 
 TEST(DepthFill, DatasetDriverWritesFilledMapsAndKeepsTheInputs) {
