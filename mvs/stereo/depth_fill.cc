@@ -126,6 +126,7 @@ void FillPass(const LabelImage& labels, const std::vector<float>& measured, cons
   const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_y), [&](const tbb::blocked_range<int>& rows) {
     Support s;
+    std::vector<double> sorted;  // the median's scratch, reused across fits
     std::vector<char> use;
     std::vector<std::uint16_t> pending;
     std::int64_t local_filled = 0;
@@ -162,7 +163,7 @@ void FillPass(const LabelImage& labels, const std::vector<float>& measured, cons
           if (support < o.min_support) continue;
           // Start from the median inverse depth (robust to a minority of
           // outliers), then refit on the inliers twice.
-          std::vector<double> sorted = s.w;
+          sorted.assign(s.w.begin(), s.w.end());
           std::nth_element(sorted.begin(), sorted.begin() + support / 2, sorted.end());
           Eigen::Vector3d abc(0, 0, sorted[support / 2]);
           use.assign(support, 1);
@@ -247,12 +248,6 @@ DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, c
       if (progress) progress->Advance();
       return;
     }
-    const fs::path depth_out = SemrecMapPath(out_root, MapKind::kDepth, view.name);
-    const fs::path conf_out = SemrecMapPath(out_root, MapKind::kConfidence, view.name);
-    if (!options.overwrite && fs::exists(depth_out) && fs::exists(conf_out)) {
-      if (progress) progress->Advance();
-      return;
-    }
     FloatImage depth = ReadDepthMap(view.depth_path);
     FloatImage confidence = view.confidence_path.empty() ? FloatImage(depth.width, depth.height, {"confidence"}, 0.0f)
                                                          : ReadConfidenceMap(view.confidence_path);
@@ -265,8 +260,8 @@ DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, c
                                    view.depth_path.string(), depth.width, depth.height));
     const LabelImage labels = BestLabels(scores, dataset.labels, view.scores_path.string());
     per_view[i] = FillDepthInSegments(labels, options, &depth, &confidence);
-    WriteConfidenceMap(conf_out, confidence);
-    WriteDepthMap(depth_out, depth);
+    WriteConfidenceMap(SemrecMapPath(out_root, MapKind::kConfidence, view.name), confidence);
+    WriteDepthMap(SemrecMapPath(out_root, MapKind::kDepth, view.name), depth);
     if (progress) progress->Advance();
   });
   DepthFillStats total;

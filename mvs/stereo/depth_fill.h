@@ -53,8 +53,6 @@ struct DepthFillOptions {
   double max_extrapolation = 0.25;
   // Filled confidence = this × the inliers' mean confidence.
   double confidence_scale = 0.5;
-  // Recompute views whose filled maps exist (the driver only).
-  bool overwrite = false;
 
   bool Check(std::string* why) const;
 };
@@ -84,9 +82,10 @@ DepthFillStats FillDepthInSegments(const LabelImage& labels, const DepthFillOpti
 
 // Every view of `dataset` with a depth and a score map: reads them (and its
 // confidence map), fills, and writes depth/ and confidence/ under `out_root`
-// (SemrecMapPath; each file atomically, confidence first; a view whose two
-// maps exist is skipped unless options.overwrite). Views run in parallel.
-// `progress` (may be null) advances once per view.
+// (SemrecMapPath; each file atomically, confidence first), replacing what is
+// there: the photo pipeline clears the folder before, because maps of other
+// depths or scores would be stale. Views run in parallel. `progress` (may be
+// null) advances once per view.
 DepthFillStats FillDepthMaps(const Dataset& dataset, const std::filesystem::path& out_root,
                              const DepthFillOptions& options, Progress* progress);
 

@@ -255,10 +255,8 @@ TEST(DepthFill, DatasetDriverWritesFilledMapsAndKeepsTheInputs) {
 
   // A score map of another size names both files.
   WriteScoreMap(v.scores_path, FloatImage(32, 24, {"sky", "building"}));
-  DepthFillOptions again;
-  again.overwrite = true;
   try {
-    FillDepthMaps(d, dir / "out", again, nullptr);
+    FillDepthMaps(d, dir / "out", DepthFillOptions{}, nullptr);
     FAIL() << "a score map of another size was accepted";
   } catch (const ValueError& e) {
     EXPECT_NE(std::string(e.what()).find("32x24"), std::string::npos) << e.what();
