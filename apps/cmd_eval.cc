@@ -30,7 +30,7 @@ void AddEvalCommand(CLI::App& app, Commands& commands) {
                   "Label set JSON whose \"external\" list maps label-image ids to label names, sky "
                   "or ignore (default: the views dataset's label set)");
   sub->add_option("--views-renders", o->reproj.renders_dir,
-                  "Also write each view's render as DIR/<image stem>.png in the result's label colours");
+                  "Also write each view's render as DIR/<image name>.png in the result's label colours");
   sub->add_option("--views-every", o->reproj.view_stride, "Evaluate every N-th view")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

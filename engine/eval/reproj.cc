@@ -69,8 +69,12 @@ int FirstLabel(std::span<const std::int32_t> dense, const GridSpec& spec,
   }
 }
 
+// A view's PNG name relative to a folder of per-view pictures: its image name
+// with the extension .png (sub-folders kept, so equal stems cannot collide).
+fs::path ViewPngName(const View& v) { return fs::path(v.name).replace_extension(".png"); }
+
 fs::path LabelImagePath(const ReprojOptions& o, const View& v) {
-  const fs::path rel = fs::path(v.name).replace_extension(".png");
+  const fs::path rel = ViewPngName(v);
   if (!o.labels_dir.empty()) return o.labels_dir / rel;
   if (!v.labels_path.empty()) return v.labels_path;
   const fs::path base = fs::is_directory(o.views) ? o.views : o.views.parent_path();
@@ -224,8 +228,7 @@ ReprojReport EvaluateReprojection(const LabeledVolume& result, const ReprojOptio
                                           camera.height));
     const LabelImage rendered = RenderVolumeLabels(dense, result.spec(), camera, v.cam_from_world);
     if (!options.renders_dir.empty())
-      WriteLabelColorPng(options.renders_dir / fs::path(v.name).filename().replace_extension(".png"), rendered,
-                         colours);
+      WriteLabelColorPng(options.renders_dir / ViewPngName(v), rendered, colours);
     for (int y = 0; y < camera.height; ++y)
       for (int x = 0; x < camera.width; ++x) {
         const std::uint16_t id = truth.at(x, y);

@@ -49,9 +49,9 @@ struct ReprojOptions {
   // Maps the views' world into the result's (e.g. a photo workspace's z-up
   // frame, mvs ReadAlignedFromInput); unset = the same frame.
   std::optional<Rigid3d> result_from_views;
-  // When set, each evaluated view's render is also written here as
-  // <image stem>.png in the result's label colours (the picture to set beside
-  // the label image); empty = no pictures.
+  // When set, each evaluated view's render is also written here under its
+  // image name with the extension .png (as the label images are found), in
+  // the result's label colours; empty = no pictures.
   std::filesystem::path renders_dir;
   bool Check(std::string* why) const;
 };
