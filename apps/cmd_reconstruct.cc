@@ -216,6 +216,19 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--free-space-weight", p.dataterm.free_space_weight,
                   "Reward of free space in front of the band, per view")
       ->capture_default_str();
+  sub->add_option("--near-free", p.dataterm.near_free_fraction,
+                  "Pixels without depth see free space up to this fraction of the view's "
+                  "near depth (its --near-free-percentile of measured depths); 0 = off")
+      ->capture_default_str();
+  sub->add_option("--near-free-percentile", p.dataterm.near_free_percentile,
+                  "Percentile of a view's measured depths that is its near depth")
+      ->capture_default_str();
+  sub->add_option("--camera-free-radius", p.dataterm.camera_free_radius_voxels,
+                  "Free space around each camera centre, radius in voxels (0 = off)")
+      ->capture_default_str();
+  sub->add_option("--camera-free-weight", p.dataterm.camera_free_weight,
+                  "Weight of the free space at the cameras (clearance and centre), x beta per view")
+      ->capture_default_str();
   sub->add_option("--evidence-budget", p.dataterm.evidence_budget_mib,
                   "MiB of per-pixel evidence loaded at once by the data term (views per batch; "
                   "the result does not depend on it)")

@@ -63,6 +63,14 @@ bool DataTermOptions::Check(std::string* why) const {
     return fail("free_space_weight", free_space_weight, "smaller than beta");
   if (!(free_class_cost_mix >= 0 && free_class_cost_mix <= 1))
     return fail("free_class_cost_mix", free_class_cost_mix, "in [0, 1]");
+  if (!(near_free_fraction >= 0 && near_free_fraction <= 1))
+    return fail("near_free_fraction", near_free_fraction, "in [0, 1]");
+  if (!(near_free_percentile >= 0 && near_free_percentile <= 100))
+    return fail("near_free_percentile", near_free_percentile, "in [0, 100]");
+  if (!non_negative(camera_free_radius_voxels))
+    return fail("camera_free_radius_voxels", camera_free_radius_voxels, ">= 0");
+  if (!positive(camera_free_weight))
+    return fail("camera_free_weight", camera_free_weight, "> 0");
   if (!positive(class_cost_clamp)) return fail("class_cost_clamp", class_cost_clamp, "> 0");
   if (!positive(max_depth_m)) return fail("max_depth_m", max_depth_m, "> 0");
   if (!positive(evidence_budget_mib))
@@ -86,6 +94,10 @@ nlohmann::json DataTermOptions::ToJson() const {
           {"sky_weight", sky_weight},
           {"free_space_weight", free_space_weight},
           {"free_class_cost_mix", free_class_cost_mix},
+          {"near_free_fraction", near_free_fraction},
+          {"near_free_percentile", near_free_percentile},
+          {"camera_free_radius_voxels", camera_free_radius_voxels},
+          {"camera_free_weight", camera_free_weight},
           {"class_cost_clamp", class_cost_clamp},
           {"max_depth_m", max_depth_m},
           {"use_confidence", use_confidence},

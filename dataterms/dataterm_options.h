@@ -70,6 +70,29 @@ struct DataTermOptions {
   // from the air) need it to stay open against the smoothness, and it trims
   // the voxel of fat that noisy far views leave on facades.
   double free_space_weight = 0.9;
+  // A view's clearance, as a fraction of how near it measured anything, in
+  // [0, 1] (0 = off): camera depths z < near_free_fraction · z_near, z_near
+  // the near_free_percentile-th percentile of the view's measured depths, are
+  // free space along every pixel's ray (in front of its band, if it has one),
+  // rewarded by camera_free_weight · β times the view's median confidence
+  // (or the pixel's own free-space reward, if stronger). Without it the space
+  // right in front of a camera that few views see is left to the smoothness,
+  // which buried CamVid's first cameras in ground (docs/dataterms.md, "Free
+  // space at the cameras").
+  double near_free_fraction = 0.5;
+  // The percentile of a view's measured depths that gives z_near, in [0, 100].
+  double near_free_percentile = 2.0;
+  // Free space around each camera centre, radius in voxels (>= 0; 0 = off): a
+  // camera is in free space, so every voxel whose centre lies within this
+  // radius of a view's centre gets camera_free_weight · β from that view (a
+  // camera inside an occupied voxel renders that label everywhere).
+  double camera_free_radius_voxels = 2.0;
+  // Weight of the free space at the cameras (the clearance and the ball), in
+  // units of β per view (> 0). 10 makes them near-constraints: a voxel in a
+  // view's clearance is crossed by thousands of its rays (the projection
+  // samples it once), and a camera's own place is certainly empty; weights
+  // 10, 100 and 1000 gave the same CamVid model (docs/dataterms.md).
+  double camera_free_weight = 10.0;
   // Class cost of free space in the class layer: σ_0 = min_i σ_i + free_class_cost_mix ·
   // (mean_i σ_i − min_i σ_i), in [0, 1]. 1 is the seed's mean; any value above 0
   // rewards occupied over free behind every depth and, with noisy depths,

@@ -38,6 +38,35 @@ struct PixelRule {
   float reach = -INFINITY;               // the deepest z the pixel says anything about
 };
 
+// The free-space reward inside a view's clearance (z < near_free_depth):
+// camera_free_weight · β times the view's median confidence. Far stronger
+// than free_space_weight: a voxel that near is crossed by the rays of
+// thousands of the view's pixels, though the projection samples it once.
+float NearFreeCost(const ViewEvidence& ev, const DataTermOptions& options) {
+  return -static_cast<float>(options.camera_free_weight * options.beta * ev.near_free_weight);
+}
+
+// The view-wide part of the rule: inside the clearance every pixel rewards
+// free space by at least near_cost (−∞ depth: no clearance).
+struct NearRule {
+  float depth = -INFINITY;
+  float cost = 0;
+};
+
+NearRule MakeNearRule(const ViewEvidence& ev, const DataTermOptions& options) {
+  NearRule n;
+  if (ev.near_free_depth > 0) {
+    n.depth = ev.near_free_depth;
+    n.cost = NearFreeCost(ev, options);
+  }
+  return n;
+}
+
+// The free-space reward of a pixel at depth z in front of its band.
+inline float FreeCostAt(const PixelRule& r, const NearRule& near, float z) {
+  return z < near.depth ? std::min(near.cost, r.free_cost) : r.free_cost;
+}
+
 // The rule of one pixel and, when the view has classes, its class costs
 // scaled by class_weight · w · π(d) into class_out[0..num_labels).
 PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
@@ -46,11 +75,16 @@ PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
   const double d = ev.depth[pixel];
   const double w = ev.weight[pixel];
   if (d <= 0) {
-    // No depth: only sky says something, and it says "free" along the whole ray.
+    // No depth: sky says "free" along the whole ray; any other pixel says
+    // "free" as near as its view measured nothing (near_free_depth).
     if (!ev.sky_cost.empty() && ev.sky_cost[pixel] != 0.0f) {
       r.band_front = INFINITY;
       r.reach = INFINITY;
       r.free_cost = ev.sky_cost[pixel];
+    } else if (ev.near_free_depth > 0) {
+      r.band_front = ev.near_free_depth;
+      r.reach = ev.near_free_depth;
+      r.free_cost = NearFreeCost(ev, options);
     }
     return r;
   }
@@ -78,10 +112,10 @@ PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
 // Adds the pixel's costs at depth z to out[l * stride]; false when the pixel
 // says nothing there. `classes` holds the scaled class costs (unused when the
 // rule has no class layer).
-inline bool AddRuleCosts(const PixelRule& r, const float* classes, float z, int num_labels,
-                         float* out, size_t stride) {
+inline bool AddRuleCosts(const PixelRule& r, const NearRule& near, const float* classes, float z,
+                         int num_labels, float* out, size_t stride) {
   if (z < r.band_front) {
-    out[0] += r.free_cost;
+    out[0] += FreeCostAt(r, near, z);
     return true;
   }
   bool said = false;
@@ -115,6 +149,7 @@ struct PreparedView {
   std::vector<PixelRule> rules;  // per pixel
   std::vector<float> classes;    // per pixel, num_labels scaled class costs; empty without
   std::vector<TileSummary> tiles;  // tiles_x · tiles_y, row-major
+  NearRule near;
   int width = 0, tiles_x = 0, tiles_y = 0;
   ViewEvidenceStats stats;
 };
@@ -171,7 +206,8 @@ BlockCase Classify(const BlockFootprint& f, const PreparedView& view, int height
   const bool inside = f.min_u >= kPixelEps && f.min_v >= kPixelEps &&
                       f.max_u < width - kPixelEps && f.max_v < height - kPixelEps;
   if (f.max_z < min_front - z_eps) {
-    if (!inside || !uniform) return BlockCase::kFrontOnly;
+    // Reaching into the clearance: the free cost depends on z, voxel by voxel.
+    if (!inside || !uniform || f.min_z < view.near.depth + z_eps) return BlockCase::kFrontOnly;
     *free_cost = first;
     return BlockCase::kFreeOnly;
   }
@@ -192,6 +228,7 @@ PreparedView PrepareView(const Dataset& dataset, const View& view, double voxel_
     out.rules[p] = MakePixelRule(ev, static_cast<int>(p), voxel_size_m, options,
                                  ev.has_classes() ? &ev.class_cost[p * ev.num_labels] : nullptr);
   out.classes = std::move(ev.class_cost);
+  out.near = MakeNearRule(ev, options);
   SummarizeTiles(ev.width, ev.height, &out);
   return out;
 }
@@ -227,8 +264,8 @@ void AddBlockCosts(const BlockLayout& layout, int b, const ViewProjector& proj,
       return;
     }
     case BlockCase::kFrontOnly:
-      ForEachVoxelInBlock(layout, b, proj, [&](int v, double, int pixel) {
-        block[v] += rules[pixel].free_cost;
+      ForEachVoxelInBlock(layout, b, proj, [&](int v, double z, int pixel) {
+        block[v] += FreeCostAt(rules[pixel], view.near, static_cast<float>(z));
         seen[v] = 1;
       });
       return;
@@ -238,9 +275,44 @@ void AddBlockCosts(const BlockLayout& layout, int b, const ViewProjector& proj,
   const float* classes = view.classes.empty() ? nullptr : view.classes.data();
   ForEachVoxelInBlock(layout, b, proj, [&](int v, double z, int pixel) {
     const float* c = classes ? classes + static_cast<size_t>(pixel) * n : nullptr;
-    if (AddRuleCosts(rules[pixel], c, static_cast<float>(z), n, block + v, kDataBlockVoxels))
+    if (AddRuleCosts(rules[pixel], view.near, c, static_cast<float>(z), n, block + v,
+                     kDataBlockVoxels))
       seen[v] = 1;
   });
+}
+
+// A camera is in free space: each view rewards free space by
+// camera_free_weight · β at the voxels whose centres lie within
+// camera_free_radius_voxels of its centre. Serial, in dataset order, after
+// the views' costs: a few voxels per view, and the same sums for any thread
+// count.
+void AddCameraFreeSpace(const Dataset& dataset, const DataTermOptions& options,
+                        UnaryVolume* out) {
+  const GridSpec& spec = out->layout.spec();
+  const double radius_m = options.camera_free_radius_voxels * spec.voxel_size_m;
+  if (radius_m <= 0) return;
+  const float reward = -static_cast<float>(options.camera_free_weight * options.beta);
+  for (const View& view : dataset.views) {
+    const Eigen::Vector3d c = view.cam_from_world.Center();
+    const Eigen::Vector3d lo = spec.WorldToIndex(c - Eigen::Vector3d::Constant(radius_m));
+    const Eigen::Vector3d hi = spec.WorldToIndex(c + Eigen::Vector3d::Constant(radius_m));
+    Eigen::Vector3i a, z;
+    for (int i = 0; i < 3; ++i) {
+      // Clamped as doubles first: a camera far outside the grid must not overflow the int.
+      const double top = spec.dims[i];
+      a[i] = static_cast<int>(std::clamp(std::floor(std::min(lo[i], hi[i])), 0.0, top));
+      z[i] = static_cast<int>(std::clamp(std::ceil(std::max(lo[i], hi[i])), -1.0, top - 1));
+    }
+    for (int k = a.z(); k <= z.z(); ++k)
+      for (int j = a.y(); j <= z.y(); ++j)
+        for (int i = a.x(); i <= z.x(); ++i) {
+          const Eigen::Vector3i ijk(i, j, k);
+          if ((spec.VoxelCenter(ijk) - c).norm() > radius_m) continue;
+          const auto [blk, v] = out->layout.Locate(ijk);
+          out->costs[static_cast<size_t>(blk) * out->num_labels * kDataBlockVoxels + v] += reward;
+          out->observed[static_cast<size_t>(blk) * kDataBlockVoxels + v] = 1;
+        }
+  }
 }
 
 }  // namespace
@@ -249,7 +321,8 @@ bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_si
                   const DataTermOptions& options, int num_labels, float* out, size_t stride) {
   std::vector<float> classes(static_cast<size_t>(std::max(ev.num_labels, num_labels)), 0.0f);
   const PixelRule r = MakePixelRule(ev, pixel, voxel_size_m, options, classes.data());
-  return AddRuleCosts(r, classes.data(), static_cast<float>(z_m), num_labels, out, stride);
+  return AddRuleCosts(r, MakeNearRule(ev, options), classes.data(), static_cast<float>(z_m),
+                      num_labels, out, stride);
 }
 
 UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
@@ -285,6 +358,7 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
         for (size_t k = 0; k < batch.size(); ++k)
           AddBlockCosts(out.layout, b, projectors[k], batch[k], n, block, seen);
       });
+  AddCameraFreeSpace(dataset, options, &out);
   return out;
 }
 

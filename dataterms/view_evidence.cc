@@ -181,6 +181,30 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
   }
 }
 
+// near_free_depth = fraction · the percentile of the measured depths,
+// near_free_weight = the median weight of the measured pixels (an unmeasured
+// pixel is taken to be as sure as a typical measurement of its view, not
+// surer). Selection rather than a sort: the same values whatever the order.
+void SetNearFreeSpace(const DataTermOptions& options, ViewEvidence* ev) {
+  if (options.near_free_fraction <= 0) return;
+  std::vector<float> depths, weights;
+  depths.reserve(static_cast<size_t>(ev->stats.valid_depth));
+  weights.reserve(static_cast<size_t>(ev->stats.valid_depth));
+  for (size_t p = 0; p < ev->depth.size(); ++p)
+    if (ev->depth[p] > 0 && ev->weight[p] > 0) {
+      depths.push_back(ev->depth[p]);
+      weights.push_back(ev->weight[p]);
+    }
+  if (depths.empty()) return;
+  const size_t k = std::min(depths.size() - 1,
+                            static_cast<size_t>(options.near_free_percentile / 100.0 *
+                                                static_cast<double>(depths.size() - 1)));
+  std::nth_element(depths.begin(), depths.begin() + k, depths.end());
+  std::nth_element(weights.begin(), weights.begin() + weights.size() / 2, weights.end());
+  ev->near_free_depth = static_cast<float>(options.near_free_fraction * depths[k]);
+  ev->near_free_weight = weights[weights.size() / 2];
+}
+
 }  // namespace
 
 ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
@@ -216,6 +240,8 @@ ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
     CheckSize(confidence, cam, view.confidence_path);
     ev.weight = std::move(confidence.data);
   }
+
+  SetNearFreeSpace(options, &ev);
 
   if (options.kind == DataTermKind::kSemantic) {
     if (view.scores_path.empty())

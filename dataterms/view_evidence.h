@@ -44,6 +44,11 @@ struct ViewEvidence {
   std::vector<float> class_cost;   // width*height*num_labels, empty without scores
   std::vector<float> sky_cost;     // width*height, <= 0, empty without scores
   ViewEvidenceStats stats;
+  // The view's clearance (DataTermOptions::near_free_fraction): camera
+  // depths below near_free_depth (metres, 0 = none) are free space, rewarded
+  // by β · near_free_weight (the median confidence of the measured pixels).
+  float near_free_depth = 0;
+  float near_free_weight = 0;
 
   bool has_classes() const { return !class_cost.empty(); }
   float ClassCost(int x, int y, int label) const {

@@ -263,6 +263,10 @@ void ReadReconstructKeys(Fields& f, BenchConfiguration* c) {
   f.Bool("class_precision_weighting", &r.dataterm.class_precision_weighting);
   f.Number("sky_weight", &r.dataterm.sky_weight);
   f.Number("free_space_weight", &r.dataterm.free_space_weight);
+  f.Number("near_free_fraction", &r.dataterm.near_free_fraction);
+  f.Number("near_free_percentile", &r.dataterm.near_free_percentile);
+  f.Number("camera_free_radius_voxels", &r.dataterm.camera_free_radius_voxels);
+  f.Number("camera_free_weight", &r.dataterm.camera_free_weight);
   f.Number("tsdf_truncation_voxels", &r.dataterm.tsdf_truncation_voxels);
   f.Number("depth_sigma_per_m2", &r.dataterm.depth_sigma_per_m2);
   f.Number("band_sigmas", &r.dataterm.band_sigmas);

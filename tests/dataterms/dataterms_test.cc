@@ -61,6 +61,8 @@ TEST(DataTerms, TvFluxBandOnOneRayMatchesHandComputedCosts) {
   options.band_voxels = 2.5;
   options.beta = 1.0;
   options.free_space_weight = 0.05;
+  options.camera_free_radius_voxels = 0;  // k = 0 holds the camera (CameraCentreIsFreeSpace)
+  options.near_free_fraction = 0;         // the view's clearance: its own test below
   UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
   ASSERT_EQ(costs.num_labels, 2);
   // Column (4, 3): centres at x = y = -0.05, projecting to u = 8 - 0.4/z,
@@ -225,6 +227,7 @@ TEST(DataTerms, SkyOnlyAddsFreeSpaceEvidence) {
   scene.AddScores({0.7f, 0.1f, 0.1f, 0.05f, 0.05f});
   DataTermOptions options;
   options.sky_weight = 0.5;
+  options.camera_free_radius_voxels = 0;  // k = 0 holds the camera
   UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
   const double expected = 0.5 * (-std::log(0.7) - (-std::log(0.1)));  // γ·(σ_sky − min σ_i) < 0
   for (int k : {1, 10, 39}) {
@@ -234,6 +237,125 @@ TEST(DataTerms, SkyOnlyAddsFreeSpaceEvidence) {
   EXPECT_EQ(costs.Cost({4, 3, 0}, 0), 0.0f);  // outside the field of view
   EXPECT_EQ(costs.stats.sky, 16 * 12);
   EXPECT_EQ(costs.stats.missing_depth, 16 * 12);
+}
+
+TEST(DataTerms, CameraCentreIsFreeSpace) {
+  // The camera sits at the origin; voxel centres (±0.05, ±0.05, 0.05) are
+  // 0.087 m from it, the next ring in x (−0.15) 0.166 m. Layer k = 0 (z =
+  // 0.05) lies outside the field of view (its centres project 8 px from the
+  // principal point, off the 12-row image), so only the camera puts costs there.
+  PlaneScene scene(2.05);
+  DataTermOptions options;
+  options.kind = DataTermKind::kTvFlux;
+  options.beta = 1.5;
+  options.free_space_weight = 0.5;
+  options.near_free_fraction = 0;  // the view's clearance: its own test below
+  options.camera_free_radius_voxels = 1.0;
+  options.camera_free_weight = 2.0;  // reward 2 · β = 3
+  UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  for (const Eigen::Vector3i& ijk : {Eigen::Vector3i(4, 3, 0), Eigen::Vector3i(5, 3, 0),
+                                    Eigen::Vector3i(4, 4, 0), Eigen::Vector3i(5, 4, 0)}) {
+    EXPECT_FLOAT_EQ(costs.Cost(ijk, 0), -3.0f) << ijk.transpose();
+    EXPECT_EQ(costs.Cost(ijk, 1), 0.0f) << ijk.transpose();
+    const auto [b, v] = costs.layout.Locate(ijk);
+    EXPECT_EQ(costs.observed[static_cast<size_t>(b) * kDataBlockVoxels + v], 1);
+  }
+  EXPECT_EQ(costs.Cost({3, 3, 0}, 0), 0.0f);
+  // (−0.05, −0.05, 0.15): 0.166 m away, in view in front of the plane's band.
+  EXPECT_FLOAT_EQ(costs.Cost({4, 3, 1}, 0), -0.5f);
+  // Two voxels of radius reach the next ring, not the one after (0.25 m).
+  options.camera_free_radius_voxels = 2.0;
+  costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  EXPECT_FLOAT_EQ(costs.Cost({3, 3, 0}, 0), -3.0f);
+  EXPECT_FLOAT_EQ(costs.Cost({4, 3, 1}, 0), -3.5f);
+  EXPECT_EQ(costs.Cost({2, 3, 0}, 0), 0.0f);
+  // A camera far outside the grid touches nothing (and does not overflow).
+  scene.dataset.views[0].cam_from_world =
+      Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, -1e12));
+  costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  EXPECT_EQ(costs.Cost({4, 3, 0}, 0), 0.0f);
+  options.camera_free_radius_voxels = -1;
+  std::string why;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("camera_free_radius_voxels = -1"), std::string::npos) << why;
+  options.camera_free_radius_voxels = 1;
+  options.camera_free_weight = 0;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("camera_free_weight = 0"), std::string::npos) << why;
+}
+
+TEST(DataTerms, PixelsWithoutDepthSeeFreeSpaceAsNearAsTheirViewMeasuredNothing) {
+  // Left half (x < 8) measured: depth 1.0 + 0.1·y, confidence 0.25 + 0.05·x;
+  // right half without depth. Median of the 96 measured depths (index 47 of
+  // the sorted values, 8 per row): row 5, 1.5 m; median confidence (index 48,
+  // 12 per column): column 4, 0.45. With fraction 0.6 and weight 2 every ray
+  // is free up to 0.9 m with at least −2 · β · 0.45; the right half's rays
+  // end there.
+  PlaneScene scene(0.0);
+  FloatImage depth(16, 12, {"Z"}, 0.0f);
+  FloatImage confidence(16, 12, {"C"}, 0.0f);
+  for (int y = 0; y < 12; ++y)
+    for (int x = 0; x < 8; ++x) {
+      depth.at(x, y) = 1.0f + 0.1f * y;
+      confidence.at(x, y) = 0.25f + 0.05f * x;
+    }
+  WriteDepthMap(scene.dataset.views[0].depth_path, depth);
+  scene.dataset.views[0].confidence_path = scene.dir / "v.confidence.exr";
+  WriteConfidenceMap(scene.dataset.views[0].confidence_path, confidence);
+  DataTermOptions options;
+  options.kind = DataTermKind::kTvFlux;
+  options.free_space_weight = 0.8;
+  options.near_free_fraction = 0.6;
+  options.near_free_percentile = 50;
+  options.camera_free_radius_voxels = 0;
+  options.camera_free_weight = 2;
+  UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  // Column (6, 3): centre (0.15, −0.05), u = 8 + 1.2 / z > 8 (the right half),
+  // inside the image from z = 0.25 (k = 2) on (z = 0.15 projects to its edge).
+  const float expect = -2.0f * 0.45f;  // β = 1
+  for (int k = 2; k <= 8; ++k) EXPECT_NEAR(costs.Cost({6, 3, k}, 0), expect, 1e-6) << k;
+  for (int k = 9; k < scene.spec.dims.z(); ++k) EXPECT_EQ(costs.Cost({6, 3, k}, 0), 0.0f) << k;
+  for (int k = 0; k < scene.spec.dims.z(); ++k) EXPECT_EQ(costs.Cost({6, 3, k}, 1), 0.0f) << k;
+  // Column (2, 3), centre (−0.25, −0.05), u = 8 − 2 / z: the measured half.
+  // z = 0.35 projects to (2, 4), depth 1.4, band front 1.1, confidence 0.35:
+  // in the clearance the stronger reward, 2 · β · 0.45 over 0.8 · 0.35; z = 0.95
+  // projects to (5, 5), depth 1.5, band front 1.2: past the clearance, the
+  // pixel's own 0.8 · 0.5.
+  EXPECT_NEAR(costs.Cost({2, 3, 3}, 0), -0.9f, 1e-6);
+  EXPECT_NEAR(costs.Cost({2, 3, 9}, 0), -0.8f * 0.5f, 1e-6);
+  // The same rule, voxel by voxel, from the public per-(view, voxel) rule.
+  const ViewEvidence ev = PrepareViewEvidence(scene.dataset, scene.dataset.views[0], options);
+  EXPECT_NEAR(ev.near_free_depth, 0.9f, 1e-6);
+  EXPECT_NEAR(ev.near_free_weight, 0.45f, 1e-6);
+  float out[2] = {0, 0};
+  EXPECT_TRUE(AddViewCosts(ev, 5 * 16 + 12, 0.85, 0.1, options, 2, out, 1));
+  EXPECT_FALSE(AddViewCosts(ev, 5 * 16 + 12, 0.95, 0.1, options, 2, out, 1));
+  EXPECT_NEAR(out[0], expect, 1e-6);
+  // Off: the unmeasured half says nothing.
+  options.near_free_fraction = 0;
+  costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  for (int k = 0; k < scene.spec.dims.z(); ++k) EXPECT_EQ(costs.Cost({6, 3, k}, 0), 0.0f) << k;
+  options.near_free_fraction = 1.5;
+  std::string why;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("near_free_fraction = 1.5"), std::string::npos) << why;
+}
+
+TEST(DataTerms, ClearanceRewardsFreeSpaceOnEveryRay) {
+  // A wide view (160x120, f = 8) of the plane at 2.05 m: the blocks next to
+  // the camera lie inside the image, in front of one uniform band, so they
+  // are settled without their voxels (and must still see the clearance).
+  // z_near = 2.05 (every depth), clearance 0.5 · 2.05 = 1.025 m; reward
+  // 10 · β · 1 (confidence 1) there, free_space_weight beyond, to the band
+  // front 2.05 − 3 voxels.
+  PlaneScene scene(2.05, 160, 120);
+  DataTermOptions options;
+  options.kind = DataTermKind::kTvFlux;
+  options.camera_free_radius_voxels = 0;
+  UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  for (int k = 0; k <= 9; ++k) EXPECT_FLOAT_EQ(costs.Cost({4, 3, k}, 0), -10.0f) << k;
+  for (int k = 10; k <= 16; ++k) EXPECT_FLOAT_EQ(costs.Cost({4, 3, k}, 0), -0.9f) << k;
+  EXPECT_FLOAT_EQ(costs.Cost({4, 3, 18}, 1), 1.0f);  // the band, in front of d
 }
 
 TEST(DataTerms, InvalidDepthsAreSkippedAndCounted) {
