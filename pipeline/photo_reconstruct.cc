@@ -305,7 +305,7 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     const auto start = std::chrono::steady_clock::now();
     const Dataset d = ReadSemrecDataset(ws.dataset_dir());
     Progress progress("depth fill", d.views.size());
-    const DepthFillStats s = FillDepthMaps(d, filled_dir, o.fill, &progress);
+    const DepthFillStats s = FillDepthMaps(d, filled_dir, o.fill, &progress, o.cancel_flag);
     progress.Finish();
     const double px = std::max<double>(1.0, static_cast<double>(s.pixels));
     SEMREC_LOG_INFO("depth fill: {:.1f}% of the pixels measured, {:.1f}% filled ({} of {} holes of occupied "

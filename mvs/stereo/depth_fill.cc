@@ -237,12 +237,14 @@ DepthFillStats FillDepthInSegments(const LabelImage& labels, const DepthFillOpti
 }
 
 DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, const DepthFillOptions& options,
-                             Progress* progress) {
+                             Progress* progress, const std::atomic<bool>* cancel) {
   std::string why;
   if (!options.Check(&why)) throw ValueError(why);
   const int n = static_cast<int>(dataset.views.size());
   std::vector<DepthFillStats> per_view(static_cast<size_t>(n));
+  std::atomic<int> done{0};
   ParallelForEachIndex(n, [&](int i) {
+    if (cancel && cancel->load()) return;
     const View& view = dataset.views[i];
     if (view.depth_path.empty() || view.scores_path.empty()) {
       if (progress) progress->Advance();
@@ -262,8 +264,11 @@ DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, c
     per_view[i] = FillDepthInSegments(labels, options, &depth, &confidence);
     WriteConfidenceMap(SemrecMapPath(out_root, MapKind::kConfidence, view.name), confidence);
     WriteDepthMap(SemrecMapPath(out_root, MapKind::kDepth, view.name), depth);
+    ++done;
     if (progress) progress->Advance();
   });
+  if (cancel && cancel->load())
+    throw CancelledError(fmt::format("depth fill: cancelled after {} of {} views", done.load(), n));
   DepthFillStats total;
   for (const DepthFillStats& s : per_view) total += s;
   return total;

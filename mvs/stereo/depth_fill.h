@@ -22,6 +22,7 @@
 // reads only measured depths, so the result does not depend on thread count.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -85,8 +86,11 @@ DepthFillStats FillDepthInSegments(const LabelImage& labels, const DepthFillOpti
 // (SemrecMapPath; each file atomically, confidence first), replacing what is
 // there: the photo pipeline clears the folder before, because maps of other
 // depths or scores would be stale. Views run in parallel. `progress` (may be
-// null) advances once per view.
+// null) advances once per view. When `cancel` (may be null) turns true, views
+// not yet begun are not filled and CancelledError says how many were; the
+// folder then holds some views' maps, and the caller must not take it as done.
 DepthFillStats FillDepthMaps(const Dataset& dataset, const std::filesystem::path& out_root,
-                             const DepthFillOptions& options, Progress* progress);
+                             const DepthFillOptions& options, Progress* progress,
+                             const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace semrec

@@ -2,6 +2,7 @@
 // plane the measured pixels lie on.
 #include "mvs/stereo/depth_fill.h"
 
+#include <atomic>
 #include <cmath>
 #include <random>
 
@@ -252,6 +253,16 @@ TEST(DepthFill, DatasetDriverWritesFilledMapsAndKeepsTheInputs) {
   EXPECT_EQ(conf.at(30, 30), 1.0f);
   EXPECT_EQ(ReadDepthMap(v.depth_path).at(15, 15), 0.0f);  // the stereo map is untouched
   EXPECT_FALSE(std::filesystem::exists(SemrecMapPath(dir / "out", MapKind::kDepth, "b.png")));
+
+  // Cancelled before any view begins: nothing written, and the error says so.
+  const std::atomic<bool> cancel{true};
+  try {
+    FillDepthMaps(d, dir / "cancelled", DepthFillOptions{}, nullptr, &cancel);
+    FAIL() << "a cancelled fill returned";
+  } catch (const CancelledError& e) {
+    EXPECT_NE(std::string(e.what()).find("0 of 2 views"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(SemrecMapPath(dir / "cancelled", MapKind::kDepth, "a.png")));
 
   // A score map of another size names both files.
   WriteScoreMap(v.scores_path, FloatImage(32, 24, {"sky", "building"}));
