@@ -73,9 +73,11 @@ struct DataTermOptions {
   // A view's clearance, as a fraction of how near it measured anything, in
   // [0, 1] (0 = off): camera depths z < near_free_fraction · z_near, z_near
   // the near_free_percentile-th percentile of the view's measured depths, are
-  // free space along every pixel's ray (in front of its band, if it has one),
-  // rewarded by camera_free_weight · β times the view's median confidence
-  // (or the pixel's own free-space reward, if stronger). Without it the space
+  // free space along the ray of every pixel with a positive weight or without
+  // a depth (in front of its band, if it has one; a depth of weight 0 says
+  // nothing), rewarded by camera_free_weight · β times the view's median
+  // confidence (or the pixel's own free-space reward, if stronger; sky
+  // pixels with sky_weight 0 count as pixels without depth). Without it the space
   // right in front of a camera that few views see is left to the smoothness,
   // which buried CamVid's first cameras in ground (docs/dataterms.md, "Free
   // space at the cameras").

@@ -50,7 +50,9 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
 // The costs one view adds to one voxel at depth z_m when its pixel has
 // evidence `ev` at index `pixel` (exposed for tests and the ray-potential
 // seam): adds num_labels increments to out[l * stride]; false when the view
-// says nothing about this voxel.
+// says nothing about this voxel. The view's clearance is part of it; the free
+// space around the camera centres (camera_free_radius_voxels) is not: it is
+// added once per view after the accumulation, not per pixel.
 bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_size_m,
                   const DataTermOptions& options, int num_labels, float* out, size_t stride);
 

@@ -46,7 +46,8 @@ struct ViewEvidence {
   ViewEvidenceStats stats;
   // The view's clearance (DataTermOptions::near_free_fraction): camera
   // depths below near_free_depth (metres, 0 = none) are free space, rewarded
-  // by β · near_free_weight (the median confidence of the measured pixels).
+  // by camera_free_weight · β · near_free_weight (the median confidence of
+  // the measured pixels).
   float near_free_depth = 0;
   float near_free_weight = 0;
 

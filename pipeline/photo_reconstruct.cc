@@ -290,11 +290,9 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
   const fs::path filled_dir = ws.filled_dir();
   if (!fill) {
     seconds["fill"] = "off";
-    if (ws.Stages().contains("fill")) {
-      ws.ForgetFrom("fill");  // the fused model was made from filled maps
-      std::error_code ec;
-      fs::remove_all(filled_dir, ec);
-    }
+    if (ws.Stages().contains("fill")) ws.ForgetFrom("fill");  // the fused model was made from filled maps
+    std::error_code ec;
+    fs::remove_all(filled_dir, ec);  // also what a cancelled fill left
   } else if (const json fill_sig = FillSignature(o.fill); ws.StageDone("fill", fill_sig)) {
     seconds["fill"] = "cached";
   } else {

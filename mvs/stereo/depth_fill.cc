@@ -268,7 +268,7 @@ DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, c
     if (progress) progress->Advance();
   });
   if (cancel && cancel->load())
-    throw CancelledError(fmt::format("depth fill: cancelled after {} of {} views", done.load(), n));
+    throw CancelledError(fmt::format("depth fill: cancelled; {} of {} views filled", done.load(), n));
   DepthFillStats total;
   for (const DepthFillStats& s : per_view) total += s;
   return total;

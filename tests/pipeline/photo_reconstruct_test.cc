@@ -206,7 +206,10 @@ TEST(PhotoReconstruct, FillStageRunsBeforeTheFusionAndOffFusesAgain) {
   EXPECT_TRUE(off.stage_seconds["fusion"].is_number()) << off.stage_seconds.dump();
   EXPECT_EQ(off.stage_seconds["depth"], "cached");
   EXPECT_FALSE(fs::exists(dir / "ws" / "filled"));
+  // What a cancelled fill leaves (maps, no stage record) goes too.
+  fs::create_directories(dir / "ws" / "filled" / "depth");
   EXPECT_EQ(ReconstructPhotos(o).stage_seconds["fusion"], "cached");
+  EXPECT_FALSE(fs::exists(dir / "ws" / "filled"));
 
   o.fill.enabled = true;
   o.fill.max_rel_residual = 0.05;  // other fill options: fill and fuse again

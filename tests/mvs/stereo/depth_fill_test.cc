@@ -260,7 +260,7 @@ TEST(DepthFill, DatasetDriverWritesFilledMapsAndKeepsTheInputs) {
     FillDepthMaps(d, dir / "cancelled", DepthFillOptions{}, nullptr, &cancel);
     FAIL() << "a cancelled fill returned";
   } catch (const CancelledError& e) {
-    EXPECT_NE(std::string(e.what()).find("0 of 2 views"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0 of 2 views filled"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(SemrecMapPath(dir / "cancelled", MapKind::kDepth, "a.png")));
 
