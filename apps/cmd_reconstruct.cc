@@ -217,8 +217,8 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
                   "Reward of free space in front of the band, per view")
       ->capture_default_str();
   sub->add_option("--near-free", p.dataterm.near_free_fraction,
-                  "Pixels without depth see free space up to this fraction of the view's "
-                  "near depth (its --near-free-percentile of measured depths); 0 = off")
+                  "Every ray is free space up to this fraction of its view's near depth "
+                  "(its --near-free-percentile of measured depths); 0 = off")
       ->capture_default_str();
   sub->add_option("--near-free-percentile", p.dataterm.near_free_percentile,
                   "Percentile of a view's measured depths that is its near depth")

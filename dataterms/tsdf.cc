@@ -25,6 +25,7 @@ TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
   out.weight.resize(voxels);
   DataTermOptions depth_only = options;
   depth_only.kind = DataTermKind::kTvFlux;  // no score maps needed
+  depth_only.near_free_fraction = 0;        // nor the views' clearance (a unary cue)
   const double mu = out.truncation_m;
   const bool carve = options.tsdf_space_carving;
   out.space_carving = carve;

@@ -285,6 +285,9 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     ws.MarkStageDone("scores", scores_sig, seconds["scores"].get<double>());
   }
 
+  // The dataset as depth and scores left it; the fill writes only WS/filled.
+  result.dataset = ReadSemrecDataset(ws.dataset_dir());
+
   // fill: into WS/filled, so the stereo maps stay as they were measured.
   const bool fill = o.fill.enabled && HasScoreSource(o.scores);
   const fs::path filled_dir = ws.filled_dir();
@@ -301,9 +304,8 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     std::error_code ec;
     fs::remove_all(filled_dir, ec);  // maps of other depths, scores or options are stale
     const auto start = std::chrono::steady_clock::now();
-    const Dataset d = ReadSemrecDataset(ws.dataset_dir());
-    Progress progress("depth fill", d.views.size());
-    const DepthFillStats s = FillDepthMaps(d, filled_dir, o.fill, &progress, o.cancel_flag);
+    Progress progress("depth fill", result.dataset.views.size());
+    const DepthFillStats s = FillDepthMaps(result.dataset, filled_dir, o.fill, &progress, o.cancel_flag);
     progress.Finish();
     const double px = std::max<double>(1.0, static_cast<double>(s.pixels));
     SEMREC_LOG_INFO("depth fill: {:.1f}% of the pixels measured, {:.1f}% filled ({} of {} holes of occupied "
@@ -312,7 +314,6 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     ws.MarkStageDone("fill", fill_sig, seconds["fill"].get<double>());
   }
 
-  result.dataset = ReadSemrecDataset(ws.dataset_dir());
   ReconstructOptions fusion_options = o.fusion;
   if (!o.depth_sigma_in_scene_units && fusion_options.dataterm.depth_sigma_per_m2 > 0) {
     if (!result.dataset.scale_known)
