@@ -93,7 +93,8 @@ struct DataTermOptions {
   // units of β per view (> 0). 10 makes them near-constraints: a voxel in a
   // view's clearance is crossed by thousands of its rays (the projection
   // samples it once), and a camera's own place is certainly empty; weights
-  // 10, 100 and 1000 gave the same CamVid model (docs/dataterms.md).
+  // 10, 100 and 1000 on the ball gave the same CamVid reproj_miou to four
+  // digits (docs/dataterms.md).
   double camera_free_weight = 10.0;
   // Class cost of free space in the class layer: σ_0 = min_i σ_i + free_class_cost_mix ·
   // (mean_i σ_i − min_i σ_i), in [0, 1]. 1 is the seed's mean; any value above 0
