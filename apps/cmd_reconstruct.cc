@@ -146,6 +146,8 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--camera-model", ph.colmap.camera_model, "Photos: COLMAP camera model")->capture_default_str();
   sub->add_option("--colmap-threads", ph.colmap.num_threads, "Photos: COLMAP threads (-1 = all)")
       ->capture_default_str();
+  sub->add_flag("!--fast-sfm", ph.colmap.reproducible,
+                "Photos: COLMAP's own matcher and multi-threaded mapper (faster; poses differ from run to run)");
   sub->add_option("--max-image-size", ph.colmap.max_image_size_px, "Photos: longest side for SIFT, pixels")
       ->capture_default_str();
   sub->add_option("--image-size", ph.max_image_size_px,

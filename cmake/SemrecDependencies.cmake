@@ -8,7 +8,9 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs dnn calib3d)
+# COLMAP's feature database is SQLite (mvs/sfm/colmap_database.h).
+find_package(SQLite3 REQUIRED)
 # Debian ships OpenVDB's FindOpenVDB.cmake but no config package. Its folder
 # also holds FindTBB/FindOpenEXR modules that would shadow the config packages
 # found above, so it joins the module path only now.
@@ -36,4 +38,8 @@ if(NOT TARGET semrec_opencv)
   add_library(semrec_opencv_dnn INTERFACE)
   target_link_libraries(semrec_opencv_dnn INTERFACE semrec_opencv opencv_dnn)
   install(TARGETS semrec_opencv_dnn EXPORT semrecTargets)
+  # Two-view geometry (the fundamental matrix RANSAC of mvs/sfm).
+  add_library(semrec_opencv_calib3d INTERFACE)
+  target_link_libraries(semrec_opencv_calib3d INTERFACE semrec_opencv opencv_calib3d)
+  install(TARGETS semrec_opencv_calib3d EXPORT semrecTargets)
 endif()

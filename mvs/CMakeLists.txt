@@ -14,4 +14,4 @@ semrec_add_library(mvs
   SOURCES ${SEMREC_MVS_SOURCES}
   HEADERS ${SEMREC_MVS_HEADERS}
   PUBLIC_DEPS semrec::engine
-  PRIVATE_DEPS semrec::dataterms semrec_opencv_dnn TBB::tbb)
+  PRIVATE_DEPS semrec::dataterms semrec_opencv_dnn semrec_opencv_calib3d SQLite::SQLite3 TBB::tbb)

@@ -29,13 +29,22 @@ double Since(std::chrono::steady_clock::time_point start) {
 
 json Vec(const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; }
 
+json ExactMatcherSignature(const ExactMatchOptions& m) {
+  return {{"max_ratio", m.max_ratio},       {"max_distance_rad", m.max_distance_rad},
+          {"cross_check", m.cross_check},   {"max_error_px", m.max_error_px},
+          {"confidence", m.confidence},     {"max_iterations", m.max_iterations},
+          {"min_inliers", m.min_inliers}};
+}
+
 json PosesSignature(const PhotoReconstructOptions& o, const PhotoWorkspace& ws) {
   if (!ws.model().empty()) return {{"model", ws.model().string()}};
   const ColmapOptions& c = o.colmap;
   return {{"camera_model", c.camera_model},         {"single_camera", c.single_camera},
           {"matcher", MatcherKindName(c.matcher)},  {"exhaustive_max_images", c.exhaustive_max_images},
           {"sequential_overlap", c.sequential_overlap}, {"max_image_size_px", c.max_image_size_px},
-          {"max_num_features", c.max_num_features}, {"min_registered_images", c.min_registered_images}};
+          {"max_num_features", c.max_num_features}, {"min_registered_images", c.min_registered_images},
+          {"reproducible", c.reproducible},
+          {"exact_matcher", c.reproducible ? ExactMatcherSignature(c.exact_matcher) : json(nullptr)}};
 }
 
 json SceneSignature(const SceneFrameOptions& s) {
@@ -92,7 +101,9 @@ bool HasScoreSource(const ScoreOptions& s) {
 // (undistorted through COLMAP when its cameras have distortion).
 Dataset LoadPoses(const PhotoReconstructOptions& o, const PhotoWorkspace& ws) {
   if (ws.model().empty()) {
-    ColmapRunner colmap(ws.colmap_dir(), ws.images(), o.colmap);
+    ColmapOptions c = o.colmap;
+    if (!c.cancel_flag) c.cancel_flag = o.cancel_flag;  // semrec's matcher stops on Ctrl-C too
+    ColmapRunner colmap(ws.colmap_dir(), ws.images(), c);
     const fs::path undistorted = colmap.Run();
     return ReadColmapModel(undistorted / "sparse", undistorted / "images");
   }

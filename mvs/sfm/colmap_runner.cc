@@ -15,7 +15,9 @@
 #include "engine/core/errors.h"
 #include "engine/core/log.h"
 #include "engine/dataset/colmap_model.h"
+#include "mvs/sfm/colmap_database.h"
 #include "mvs/sfm/image_folder.h"
+#include "mvs/sfm/match_list.h"
 #include "mvs/sfm/subprocess.h"
 
 namespace semrec {
@@ -151,6 +153,8 @@ bool ColmapOptions::Check(std::string* why) const {
     return fail(fmt::format("colmap.max_num_features = {} must be >= 100", max_num_features));
   if (min_registered_images < 2)
     return fail(fmt::format("colmap.min_registered_images = {} must be >= 2", min_registered_images));
+  std::string sub;
+  if (!exact_matcher.Check(&sub)) return fail("colmap." + sub);
   return true;
 }
 
@@ -174,18 +178,28 @@ ColmapRunner::ColmapRunner(fs::path workspace, fs::path image_dir, ColmapOptions
   if (ec) throw IoError(workspace_, "cannot create the COLMAP workspace: " + ec.message());
 }
 
+bool ColmapRunner::StepDone(const std::string& step, const std::vector<std::string>& args, bool outputs_exist,
+                            const std::vector<std::string>& extra_signature) const {
+  std::vector<std::string> all = args;
+  all.insert(all.end(), extra_signature.begin(), extra_signature.end());
+  const json steps = ReadSteps(workspace_);
+  return outputs_exist && steps.contains(step) &&
+         steps[step].value("args", json()) == json(Signature(all, workspace_, image_dir_));
+}
+
 void ColmapRunner::RunStep(const std::string& step, const std::vector<std::string>& args, int progress_total,
-                           bool outputs_exist, void (*clear_outputs)(const fs::path&)) {
-  json steps = ReadSteps(workspace_);
-  const json signature = Signature(args, workspace_, image_dir_);
-  if (outputs_exist && steps.contains(step) && steps[step].value("args", json()) == signature) {
+                           bool outputs_exist, void (*clear_outputs)(const fs::path&),
+                           const std::vector<std::string>& extra_signature) {
+  if (StepDone(step, args, outputs_exist, extra_signature)) {
     SEMREC_LOG_INFO("COLMAP {}: already done, skipped", step);
     return;
   }
+  std::vector<std::string> all = args;
+  all.insert(all.end(), extra_signature.begin(), extra_signature.end());
+  const json signature = Signature(all, workspace_, image_dir_);
   // This step and all after it are stale from here on.
-  const auto& names = StepNames();
-  for (auto it = std::find(names.begin(), names.end(), step); it != names.end(); ++it) steps.erase(*it);
-  WriteTextFileAtomically(workspace_ / kStepsFile, steps.dump(2) + "\n");
+  ForgetStepsFrom(step);
+  json steps = ReadSteps(workspace_);
   clear_outputs(workspace_);
 
   std::vector<std::string> argv = {options_.colmap_path};
@@ -224,7 +238,92 @@ void ColmapRunner::ExtractFeatures() {
           num_images_, fs::exists(database_path()), ClearDatabase);
 }
 
+bool ColmapRunner::MatchReproducibly() {
+  const fs::path list = workspace_ / "matches.txt";
+  const std::vector<std::string> args = {"matches_importer", "--database_path", database_path().string(),
+                                         "--match_list_path", list.string(), "--match_type", "inliers",
+                                         "--SiftMatching.use_gpu", "0"};
+  const ExactMatchOptions& m = options_.exact_matcher;
+  const std::vector<std::string> settings = {fmt::format(
+      "semrec-matcher: interior 1 SIFT px, {} overlap {} ratio {} distance {} cross_check {} error_px {} confidence {} "
+      "iterations {} min_inliers {}",
+      MatcherKindName(matcher_), options_.sequential_overlap, m.max_ratio, m.max_distance_rad, m.cross_check,
+      m.max_error_px, m.confidence, m.max_iterations, m.min_inliers)};
+  const bool outputs_exist = fs::exists(database_path()) && fs::exists(list);
+  if (!StepDone("matcher", args, outputs_exist, settings)) {
+    // From here on the database's matches are being replaced: a run stopped
+    // before the import must not find an old matcher record to skip.
+    ForgetStepsFrom("matcher");
+    RemoveAll(list);
+    std::vector<DatabaseImage> images;
+    std::vector<ImageFeatures> features;
+    std::vector<std::vector<int>> database_index;  // per image: keypoint index in the database
+    {
+      ColmapDatabase db(database_path());
+      images = db.Images();
+      for (const DatabaseImage& im : images) {
+        if (!IsMatchListName(im.name)) {
+          SEMREC_LOG_WARN(
+              "image '{}' has white space in its name, which COLMAP's matches_importer cannot read: COLMAP's "
+              "own matcher is used, and the poses will differ from run to run",
+              im.name);
+          return false;
+        }
+      }
+      db.ClearMatches();
+      db.NumberImagesByName();
+      images = db.Images();
+      // One pixel of the image SIFT ran on (downscaled to max_image_size_px) from the edge.
+      for (const DatabaseImage& im : images) {
+        if (im.width <= 0 || im.height <= 0)
+          SEMREC_LOG_WARN("{}: image '{}' has no camera size; its edge keypoints are kept", database_path().string(),
+                          im.name);
+        const double border = std::max(1.0, std::max(im.width, im.height) / double(options_.max_image_size_px));
+        features.push_back(InteriorFeatures(db.Features(im.image_id), im.width, im.height, border,
+                                            &database_index.emplace_back()));
+      }
+    }
+    const int n = static_cast<int>(images.size());
+    const std::vector<std::pair<int, int>> pairs = matcher_ == MatcherKind::kSequential
+                                                       ? SequentialPairs(n, options_.sequential_overlap)
+                                                       : ExhaustivePairs(n);
+    SEMREC_LOG_INFO("semrec matcher: {} pairs of {} images ({}), exact", pairs.size(), n, MatcherKindName(matcher_));
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<PairMatches> matched;
+    {
+      Progress progress("match", pairs.size());
+      matched = MatchImagePairs(features, pairs, m, [&] { progress.Advance(); }, options_.cancel_flag);
+    }
+    std::vector<MatchListEntry> entries;
+    std::size_t inliers = 0;
+    for (const PairMatches& p : matched) {
+      if (p.inliers.empty()) continue;
+      inliers += p.inliers.size();
+      const std::vector<int>& index1 = database_index[static_cast<size_t>(p.i)];
+      const std::vector<int>& index2 = database_index[static_cast<size_t>(p.j)];
+      FeatureMatches m;
+      for (const auto& [a, b] : p.inliers) m.emplace_back(index1[static_cast<size_t>(a)], index2[static_cast<size_t>(b)]);
+      entries.push_back({images[static_cast<size_t>(p.i)].name, images[static_cast<size_t>(p.j)].name, std::move(m)});
+    }
+    WriteMatchList(list, entries);
+    SEMREC_LOG_INFO("semrec matcher: {} of {} pairs verified, {} inlier matches, {:.1f} s", entries.size(),
+                    pairs.size(), inliers,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  // The importer runs only when the list is new; RunStep skips it otherwise.
+  RunStep("matcher", args, num_images_, outputs_exist, ClearNothing, settings);
+  return true;
+}
+
+void ColmapRunner::ForgetStepsFrom(const std::string& step) {
+  json steps = ReadSteps(workspace_);
+  const auto& names = StepNames();
+  for (auto it = std::find(names.begin(), names.end(), step); it != names.end(); ++it) steps.erase(*it);
+  WriteTextFileAtomically(workspace_ / kStepsFile, steps.dump(2) + "\n");
+}
+
 void ColmapRunner::MatchFeatures() {
+  if (options_.reproducible && MatchReproducibly()) return;
   const std::string threads = std::to_string(options_.num_threads);
   std::vector<std::string> args;
   if (matcher_ == MatcherKind::kSequential) {
@@ -234,6 +333,17 @@ void ColmapRunner::MatchFeatures() {
   } else {
     args = {"exhaustive_matcher", "--database_path", database_path().string(), "--SiftMatching.use_gpu", "0",
             "--SiftMatching.num_threads", threads};
+  }
+  // COLMAP's matchers skip pairs already in the database, which resumes an
+  // interrupted match; matches of other settings (or semrec's, imported)
+  // must go first.
+  if (fs::exists(database_path()) && !StepDone("matcher", args, true)) {
+    const json steps = ReadSteps(workspace_);
+    if (steps.contains("matcher") || fs::exists(workspace_ / "matches.txt")) {
+      ForgetStepsFrom("matcher");
+      RemoveAll(workspace_ / "matches.txt");
+      ColmapDatabase(database_path()).ClearMatches();
+    }
   }
   RunStep("matcher", args, num_images_, fs::exists(database_path()), ClearNothing);
 }
@@ -257,10 +367,11 @@ fs::path ColmapRunner::Map() {
   const bool have_model = best_model().has_value();
   std::error_code ec;
   fs::create_directories(sparse, ec);
-  RunStep("mapper",
-          {"mapper", "--database_path", database_path().string(), "--image_path", image_dir_.string(),
-           "--output_path", sparse.string(), "--Mapper.num_threads", std::to_string(options_.num_threads)},
-          num_images_, have_model, [](const fs::path& ws) {
+  std::vector<std::string> args = {"mapper", "--database_path", database_path().string(), "--image_path",
+                                   image_dir_.string(), "--output_path", sparse.string(), "--Mapper.num_threads",
+                                   options_.reproducible ? "1" : std::to_string(options_.num_threads)};
+  if (options_.reproducible) args.insert(args.end(), {"--random_seed", "0"});
+  RunStep("mapper", args, num_images_, have_model, [](const fs::path& ws) {
             ClearSparse(ws);
             std::error_code e;
             fs::create_directories(ws / "sparse", e);

@@ -1,6 +1,8 @@
 // Camera poses for a folder of photos by driving the `colmap` binary (COLMAP
 // 3.8, CPU only) as a subprocess, step by step, in a workspace folder:
-//   <workspace>/database.db          features and matches (feature_extractor, *_matcher)
+//   <workspace>/database.db          features and matches (feature_extractor, then
+//                                    semrec's matcher + matches_importer, or COLMAP's *_matcher)
+//   <workspace>/matches.txt          semrec's verified matches as imported (reproducible runs)
 //   <workspace>/sparse/<k>/          mapper models (binary); the largest is used
 //   <workspace>/undistorted/         image_undistorter output: images/ + sparse/ (PINHOLE)
 //   <workspace>/logs/<step>.log      COLMAP's full output of each step
@@ -9,6 +11,11 @@
 // and its outputs exist; rerunning skips it. Running a step again clears the
 // state of the steps after it (they depend on it). steps.json is written
 // atomically after each step.
+// Reproducible runs (the default, `reproducible`): the same photos give the
+// same model whatever num_threads — images numbered by name after
+// extraction, semrec's exact matcher (exact_matcher.h) in place of COLMAP's
+// approximate one, and the mapper on one thread with a fixed seed (COLMAP's
+// multi-threaded mapper differs from run to run; docs/reliability.md).
 //
 //   ColmapOptions options;  options.num_threads = 2;
 //   ColmapRunner colmap("ws/colmap", "photos", options);
@@ -16,10 +23,12 @@
 //   Dataset d = LoadDataset(undistorted / "sparse");
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "mvs/sfm/exact_matcher.h"
 #include "mvs/sfm/matcher_choice.h"
 
 namespace semrec {
@@ -46,6 +55,15 @@ struct ColmapOptions {
   int max_num_features = 8192;
   // The mapper must register at least this many images (>= 2), else Run fails.
   int min_registered_images = 3;
+  // Same photos, same poses (see above); false = COLMAP's own matchers and a
+  // multi-threaded mapper: faster mapping, a different model each run.
+  bool reproducible = true;
+  // semrec's matcher in reproducible runs (it runs on semrec's threads,
+  // `semrec --threads`; num_threads is COLMAP's).
+  ExactMatchOptions exact_matcher;
+  // When it turns true (Ctrl-C), semrec's matcher stops between pairs and
+  // throws CancelledError (may be null). COLMAP's steps get the signal itself.
+  const std::atomic<bool>* cancel_flag = nullptr;
 
   bool Check(std::string* why) const;
 };
@@ -83,8 +101,19 @@ class ColmapRunner {
   // Runs colmap with `args` as step `step` unless already done with the same
   // arguments; `outputs_exist` tells whether its outputs are still there and
   // `clear_outputs` removes them before a fresh run or after a failure.
+  // `extra_signature` joins the arguments in steps.json (settings of work
+  // semrec does itself before the step).
   void RunStep(const std::string& step, const std::vector<std::string>& args, int progress_total,
-               bool outputs_exist, void (*clear_outputs)(const std::filesystem::path& workspace));
+               bool outputs_exist, void (*clear_outputs)(const std::filesystem::path& workspace),
+               const std::vector<std::string>& extra_signature = {});
+  // True when steps.json records `step` with these arguments and its outputs exist.
+  bool StepDone(const std::string& step, const std::vector<std::string>& args, bool outputs_exist,
+                const std::vector<std::string>& extra_signature = {}) const;
+  // Erases `step` and the steps after it from steps.json (atomically).
+  void ForgetStepsFrom(const std::string& step);
+  // semrec's matcher, then COLMAP's matches_importer; false when an image
+  // name cannot go into a match list (COLMAP's matcher is used instead).
+  bool MatchReproducibly();
 
   std::filesystem::path workspace_;
   std::filesystem::path image_dir_;

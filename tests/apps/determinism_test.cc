@@ -6,8 +6,8 @@
 // "0.06 s (5e6 vox-it/s)" tail of solver reports. Every .vdb carries a
 // content-derived UUID (engine/volume/vdb_file_check.h), so it is compared
 // byte for byte too. `semrec scores` with the CamVid network needs ../shared
-// (skipped without it). Not covered: COLMAP's own SfM (an external binary;
-// semrec runs it single-threaded, see mvs/sfm).
+// (skipped without it). SfM through the real COLMAP is covered by
+// ColmapReproducible.* (tests/mvs/sfm), not here.
 #include <cstdint>
 #include <filesystem>
 #include <map>

@@ -81,7 +81,7 @@ TEST(PhotoReconstruct, TooFewPhotosForSfmAreRejected) {
 TEST(PhotoReconstruct, ColmapFailureNamesTheStepAndLeavesAResumableWorkspace) {
   testing::ScratchDir dir;
   WritePhotos(dir / "photos", 4);
-  const auto fake = testing::WriteFakeColmap(dir.path(), "exhaustive_matcher",
+  const auto fake = testing::WriteFakeColmap(dir.path(), "matches_importer",
                                              "ERROR: Check failed: matcher ran out of memory");
   try {
     ReconstructPhotos(Options(dir / "photos", dir / "ws", fake.script));
