@@ -117,16 +117,41 @@ LabeledVolume SolutionToVolume(const LabelingSolution& solution, const BlockLayo
   return LabeledVolume::FromDense(spec, dense, labels, occupancy);
 }
 
+// Removes the files with one of `extensions` in `dir` that this run did not
+// write: a rerun into the same --out (another grid, a label now empty)
+// would otherwise leave the previous run's slices and meshes beside the new.
+void RemoveStaleOutputs(const fs::path& dir, const std::vector<fs::path>& written,
+                        std::initializer_list<const char*> extensions) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> stale;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file()) continue;
+    const std::string ext = e.path().extension().string();
+    if (std::none_of(extensions.begin(), extensions.end(), [&](const char* x) { return ext == x; })) continue;
+    if (std::none_of(written.begin(), written.end(),
+                     [&](const fs::path& w) { return w.filename() == e.path().filename(); }))
+      stale.push_back(e.path());
+  }
+  for (const fs::path& p : stale) {
+    SEMREC_LOG_INFO("removing {} of an earlier run", p.string());
+    fs::remove(p, ec);
+  }
+}
+
 nlohmann::json WriteMeshes(const LabeledVolume& volume, const fs::path& dir, bool interfaces) {
   MeshVolumeOptions options;
   options.out_dir = dir;
   options.interfaces = interfaces;
   nlohmann::json out = nlohmann::json::array();
+  std::vector<fs::path> written;
   for (const MeshedPart& part : MeshVolumeToFiles(volume, options).parts) {
+    written.insert(written.end(), part.files.begin(), part.files.end());
     if (part.files.empty()) continue;
     out.push_back({{"name", part.name}, {"area_m2", part.area_m2},
                    {"triangles", part.triangles}, {"file", part.files.front().filename().string()}});
   }
+  RemoveStaleOutputs(dir, written, {".ply", ".obj"});
   return out;
 }
 
@@ -336,8 +361,9 @@ ReconstructResult Reconstruct(const Dataset& dataset, const fs::path& out_dir,
       summary["meshes"] = WriteMeshes(result.volume, out_dir / "meshes", options.write_interfaces);
     if (options.write_slices) {
       nlohmann::json slices = nlohmann::json::array();
-      for (const auto& p : WriteLabelSlices(result.volume, out_dir / "slices"))
-        slices.push_back(p.filename().string());
+      const std::vector<fs::path> written = WriteLabelSlices(result.volume, out_dir / "slices");
+      for (const auto& p : written) slices.push_back(p.filename().string());
+      RemoveStaleOutputs(out_dir / "slices", written, {".png"});
       summary["slices"] = slices;
     }
   }

@@ -9,6 +9,9 @@
 //   summary.json            timings per stage, peak memory, solver summary, stats
 //   options.json            the options used
 //   checkpoint.solver       solver state while running (removed when done)
+// A rerun into the same folder removes the `.ply`/`.obj` in meshes/ and the
+// `.png` in slices/ that it did not write itself (an earlier run's other
+// grid or labels); other files there are left alone.
 //
 //   ReconstructOptions options;  options.grid.voxel_size_m = 0.25;
 //   ReconstructResult result = Reconstruct(LoadDataset("town"), "out", options);

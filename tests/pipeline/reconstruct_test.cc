@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+
+#include <set>
 #include <tbb/global_control.h>
 
 #include "engine/core/atomic_file.h"
@@ -83,6 +85,29 @@ TEST_F(ReconstructTest, SemanticReconstructionFindsEveryClass) {
   const auto summary = nlohmann::json::parse(ReadFileToString(out / "summary.json"));
   EXPECT_GT(summary["timings_s"]["solve"].get<double>(), 0);
   EXPECT_GT(summary["peak_memory_bytes"].get<double>(), 0);
+}
+
+TEST_F(ReconstructTest, ARerunLeavesNoSlicesOrMeshesOfTheEarlierRun) {
+  testing::ScratchDir out;
+  // What an earlier run into the same folder left: another grid's slices, a
+  // mesh of another label set; and a file of the user's that is no output.
+  testing::WriteBytes(out / "slices" / "horizontal_z0999.png", "old");
+  testing::WriteBytes(out / "meshes" / "roof.ply", "old");  // no label 'roof' here
+  testing::WriteBytes(out / "meshes" / "notes.txt", "the user's own");
+  ReconstructOptions options = FastOptions();
+  options.write_meshes = true;
+  options.solver.max_iterations = 20;
+  Reconstruct(LoadDataset(Town()), out.path(), options);
+  const auto summary = nlohmann::json::parse(ReadFileToString(out / "summary.json"));
+  std::set<std::string> slices, listed;
+  for (const auto& e : fs::directory_iterator(out / "slices")) slices.insert(e.path().filename().string());
+  for (const auto& name : summary["slices"]) listed.insert(name.get<std::string>());
+  EXPECT_EQ(slices, listed);
+  EXPECT_FALSE(listed.count("horizontal_z0999.png"));
+  EXPECT_FALSE(fs::exists(out / "meshes" / "roof.ply"));
+  EXPECT_TRUE(fs::exists(out / "meshes" / "notes.txt"));
+  ASSERT_FALSE(summary["meshes"].empty());
+  for (const auto& m : summary["meshes"]) EXPECT_TRUE(fs::exists(out / "meshes" / m["file"].get<std::string>()));
 }
 
 TEST_F(ReconstructTest, SameLabelsForAnyThreadCount) {
