@@ -45,9 +45,10 @@ struct ColmapOptions {
   MatcherKind matcher = MatcherKind::kAuto;
   // kAuto: at most this many images are matched exhaustively (>= 2).
   int exhaustive_max_images = 50;
-  // Sequential matcher: how many following images each image is matched with (>= 1).
+  // Sequential matcher: each image is matched with the next overlap − 1 and
+  // those 2^k ahead, k < overlap (COLMAP's quadratic overlap) (>= 1).
   int sequential_overlap = 10;
-  // CPU threads for COLMAP's steps (-1 = all cores, else >= 1).
+  // CPU threads for COLMAP's steps (-1 = all cores, else >= 1); reproducible runs map on one.
   int num_threads = -1;
   // Images are downscaled for SIFT so their longer side is at most this (>= 100).
   int max_image_size_px = 3200;
