@@ -147,7 +147,7 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--colmap-threads", ph.colmap.num_threads, "Photos: COLMAP threads (-1 = all; its mapper runs on one unless --fast-sfm)")
       ->capture_default_str();
   sub->add_flag("!--fast-sfm", ph.colmap.reproducible,
-                "Photos: COLMAP's own matcher and multi-threaded mapper (faster; poses differ from run to run)");
+                "Photos: COLMAP's own matcher and a multi-threaded mapper (faster mapping; poses differ from run to run)");
   sub->add_option("--max-image-size", ph.colmap.max_image_size_px, "Photos: longest side for SIFT, pixels")
       ->capture_default_str();
   sub->add_option("--image-size", ph.max_image_size_px,
