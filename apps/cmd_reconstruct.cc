@@ -144,7 +144,8 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"auto", "sequential", "exhaustive"}))
       ->capture_default_str();
   sub->add_option("--camera-model", ph.colmap.camera_model, "Photos: COLMAP camera model")->capture_default_str();
-  sub->add_option("--colmap-threads", ph.colmap.num_threads, "Photos: COLMAP threads (-1 = all; its mapper runs on one unless --fast-sfm)")
+  sub->add_option("--colmap-threads", ph.colmap.num_threads,
+                  "Photos: COLMAP threads (-1 = all; its mapper runs on one unless --fast-sfm)")
       ->capture_default_str();
   sub->add_flag("!--fast-sfm", ph.colmap.reproducible,
                 "Photos: COLMAP's own matcher and a multi-threaded mapper (faster mapping; poses differ from run to run)");
