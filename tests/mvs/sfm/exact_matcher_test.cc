@@ -92,6 +92,43 @@ TEST(ExactMatcher, RatioTestAndCrossCheckRejectAmbiguousMatches) {
   EXPECT_TRUE(MatchDescriptors(ImageFeatures{}, f, o).empty());
 }
 
+TEST(ExactMatcher, RatioTestCutsAtItsValue) {
+  // b1 = a blend of the query q and b2: the angle ratio q-b1 / q-b2 grows
+  // with the blend; pick blends just under and just over max_ratio 0.8.
+  std::mt19937 rng(21);
+  const std::vector<std::uint8_t> q = testing::RandomDescriptor(rng), b2 = testing::RandomDescriptor(rng);
+  auto angle = [](const std::vector<std::uint8_t>& x, const std::vector<std::uint8_t>& y) {
+    double dot = 0;
+    for (int k = 0; k < 128; ++k) dot += double(x[k]) * double(y[k]);
+    return std::acos(std::min(dot / (512.0 * 512.0), 1.0));
+  };
+  auto blend = [&](double w) {
+    std::vector<std::uint8_t> b(128);
+    for (int k = 0; k < 128; ++k) b[k] = static_cast<std::uint8_t>(std::lround((1 - w) * q[k] + w * b2[k]));
+    return b;
+  };
+  std::vector<std::uint8_t> under, over;
+  for (double w = 0.0; w <= 1.0 && (under.empty() || over.empty()); w += 0.001) {
+    const std::vector<std::uint8_t> b1 = blend(w);
+    const double ratio = angle(q, b1) / angle(q, b2);
+    if (under.empty() && ratio > 0.790 && ratio < 0.798) under = b1;
+    if (over.empty() && ratio > 0.802 && ratio < 0.810) over = b1;
+  }
+  ASSERT_FALSE(under.empty());
+  ASSERT_FALSE(over.empty());
+  ExactMatchOptions o;
+  o.max_distance_rad = M_PI / 2;  // only the ratio decides
+  auto match = [&](const std::vector<std::uint8_t>& b1) {
+    ImageFeatures a, b;
+    testing::AddKeypoint(&a, 0, 0, q);
+    testing::AddKeypoint(&b, 0, 0, b1);
+    testing::AddKeypoint(&b, 1, 1, b2);
+    return MatchDescriptors(a, b, o);
+  };
+  EXPECT_EQ(match(under), (FeatureMatches{{0, 0}}));
+  EXPECT_TRUE(match(over).empty());
+}
+
 TEST(ExactMatcher, VerificationKeepsTheEpipolarInliers) {
   testing::TwoViews v = testing::MakeTwoViews(200, 0, 11);
   FeatureMatches matches;
