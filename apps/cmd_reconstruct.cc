@@ -182,6 +182,10 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--max-voxels", p.grid.max_voxels, "Voxel budget when the size is automatic")
       ->capture_default_str();
   sub->add_option("--roi", opts->roi, "Region: xmin ymin zmin xmax ymax zmax")->expected(6);
+  sub->add_option("--width-reference-voxels", ph.width_reference_voxels,
+                  "Photos without a depth noise model: band and class-layer widths count voxels of a grid this "
+                  "large over the region (0 = the fusion's own voxels)")
+      ->capture_default_str();
   sub->add_option("--prior", p.prior, "isotropic, urban (hand-set) or a prior file (JSON)")
       ->capture_default_str();
   sub->add_option("--smoothness", p.smoothness, "Isotropic smoothness weight")->capture_default_str();

@@ -15,6 +15,7 @@
 #include "mvs/sfm/image_folder.h"
 #include "mvs/sfm/posed_dataset.h"
 #include "mvs/stereo/depth_maps.h"
+#include "pipeline/grid_choice.h"
 #include "pipeline/photo_workspace.h"
 
 namespace semrec {
@@ -141,6 +142,20 @@ double DepthSigmaInSceneUnits(double sigma_per_m2, const Dataset& dataset) {
   return dataset.scale_known ? sigma_per_m2 * dataset.scale_m_per_unit : 0.0;
 }
 
+void HoldWidthsInScene(const Dataset& dataset, std::int64_t reference_voxels, ReconstructOptions* fusion) {
+  GridChoiceOptions reference = fusion->grid;
+  reference.voxel_size_m = 0;
+  reference.max_voxels = reference_voxels;
+  const double f = ChooseGrid(dataset, reference).voxel_size_m / ChooseGrid(dataset, fusion->grid).voxel_size_m;
+  DataTermOptions& d = fusion->dataterm;
+  for (double* w : {&d.band_voxels, &d.class_offset_voxels, &d.class_depth_voxels, &d.camera_free_radius_voxels,
+                    &d.tsdf_truncation_voxels})
+    *w *= f;
+  SEMREC_LOG_INFO("fusion: no depth noise model: the data term's widths are those of a {}-voxel grid ({:.2f} x "
+                  "this grid's voxels: band {:.2f}, class layer {:.2f} + {:.2f} voxels)",
+                  reference_voxels, f, d.band_voxels, d.class_offset_voxels, d.class_depth_voxels);
+}
+
 bool PhotoReconstructOptions::Check(std::string* why) const {
   auto fail = [&](std::string m) {
     if (why) *why = std::move(m);
@@ -156,6 +171,9 @@ bool PhotoReconstructOptions::Check(std::string* why) const {
   if (!fill.Check(&sub)) return fail(sub);
   if (HasScoreSource(scores) && !scores.Check(&sub)) return fail("scores: " + sub);
   if (!fusion.Check(&sub)) return fail(sub);
+  if (width_reference_voxels != 0 && width_reference_voxels < 1000)
+    return fail(fmt::format("width_reference_voxels = {} must be 0 (off) or >= 1000 (a grid's voxel budget)",
+                            width_reference_voxels));
   if (fusion.dataterm.kind == DataTermKind::kSemantic && !HasScoreSource(scores))
     return fail("the semantic data term needs class scores: give a network description (--network FILE.json) "
                 "or imported labels / scores, or choose --dataterm tsdf or tvflux");
@@ -334,6 +352,8 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     fusion_options.dataterm.depth_sigma_per_m2 =
         DepthSigmaInSceneUnits(fusion_options.dataterm.depth_sigma_per_m2, result.dataset);
   }
+  if (fusion_options.dataterm.depth_sigma_per_m2 == 0 && o.width_reference_voxels > 0)
+    HoldWidthsInScene(result.dataset, o.width_reference_voxels, &fusion_options);
   // A rerun with another evidence budget, checkpoint interval or --resume
   // finds the fused model it already has.
   json fusion_sig = fusion_options.ResultSignature();

@@ -68,6 +68,14 @@ struct PhotoReconstructOptions {
   // weights stay in voxels (σ = 0). true: apply it as given (the user's model
   // in the scene's own units; `--depth-sigma` sets this).
   bool depth_sigma_in_scene_units = false;
+  // Without a depth noise model (σ = 0: unknown scale) the data term's widths
+  // — band, class layer offset and depth, camera ball, TSDF truncation —
+  // count voxels of a grid of this many voxels over the region, not of the
+  // grid the fusion solves on: a finer grid must not thin them in the scene
+  // (CamVid at 2 000 000 voxels: reproj_miou 0.709 with widths in its own
+  // voxels, 0.751 held at 500 000's; docs/benchmarks.md). 0 = the fusion's
+  // own voxels (>= 0).
+  std::int64_t width_reference_voxels = 500'000;
   // Set to stop cleanly between views / solver iterations (CancelledError).
   const std::atomic<bool>* cancel_flag = nullptr;
 
@@ -98,6 +106,12 @@ ReconstructInput DetectReconstructInput(const std::filesystem::path& path);
 // CancelledError when cancelled. On any failure the finished stages stay
 // recorded and the failed one is not: rerunning continues from it.
 PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options);
+
+// PhotoReconstructOptions::width_reference_voxels: scales the data term's
+// widths in voxels (band, class layer, camera ball, TSDF truncation) by the
+// voxel of a `reference_voxels` grid over the dataset's region over the
+// fusion grid's voxel (fusion->grid), so that they keep their length.
+void HoldWidthsInScene(const Dataset& dataset, std::int64_t reference_voxels, ReconstructOptions* fusion);
 
 // The depth noise coefficient of σ(d) = k·d² in the scene's units, for k in
 // metres (DataTermOptions::depth_sigma_per_m2): with s metres per unit,

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <string>
 
 #include <fmt/format.h>
@@ -239,6 +241,38 @@ TEST(PhotoReconstruct, TheDepthNoiseModelNeedsAKnownScale) {
   // 0.25 m per unit: a point 8 units (2 m) away has σ = k·(2 m)² = 4k m = 16k units.
   d.scale_m_per_unit = 0.25;
   EXPECT_NEAR(DepthSigmaInSceneUnits(k, d) * 8.0 * 8.0, 16.0 * k, 1e-15);
+}
+
+TEST(PhotoReconstruct, WithoutANoiseModelTheWidthsKeepTheirLengthOnAFinerGrid) {
+  Dataset d;
+  d.roi = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(8, 8, 5));
+  ReconstructOptions fusion;  // 2 000 000 voxels, chosen size
+  HoldWidthsInScene(d, 500'000, &fusion);
+  // Voxel edges go with the cube root of the voxel count: 4x the voxels, 4^(1/3) x the widths in them.
+  const double f = std::cbrt(4.0);
+  const DataTermOptions defaults;
+  EXPECT_NEAR(fusion.dataterm.band_voxels, f * defaults.band_voxels, 0.02 * f * defaults.band_voxels);
+  EXPECT_NEAR(fusion.dataterm.class_depth_voxels, f * defaults.class_depth_voxels, 0.02 * f * defaults.class_depth_voxels);
+  EXPECT_NEAR(fusion.dataterm.class_offset_voxels, f * defaults.class_offset_voxels,
+              0.02 * f * defaults.class_offset_voxels);
+  EXPECT_NEAR(fusion.dataterm.camera_free_radius_voxels, f * defaults.camera_free_radius_voxels,
+              0.02 * f * defaults.camera_free_radius_voxels);
+  EXPECT_NEAR(fusion.dataterm.tsdf_truncation_voxels, f * defaults.tsdf_truncation_voxels,
+              0.02 * f * defaults.tsdf_truncation_voxels);
+  // A given voxel: the band of the 500 000-voxel grid (voxel (320 / 5e5)^(1/3) = 0.0862) in 0.5 voxels.
+  ReconstructOptions coarse;
+  coarse.grid.voxel_size_m = 0.5;
+  HoldWidthsInScene(d, 500'000, &coarse);
+  EXPECT_NEAR(coarse.dataterm.band_voxels * 0.5, defaults.band_voxels * std::cbrt(320.0 / 5e5), 0.02);
+  // Check() refuses a budget too small to be a grid.
+  PhotoReconstructOptions o;
+  o.images = "photos";
+  o.workspace = "ws";
+  o.fusion.dataterm.kind = DataTermKind::kTsdf;
+  o.width_reference_voxels = 10;
+  std::string why;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("width_reference_voxels = 10"), std::string::npos) << why;
 }
 
 TEST(PhotoReconstruct, DetectsWhatItWasGiven) {
