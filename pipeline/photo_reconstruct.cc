@@ -30,13 +30,6 @@ double Since(std::chrono::steady_clock::time_point start) {
 
 json Vec(const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; }
 
-json ExactMatcherSignature(const ExactMatchOptions& m) {
-  return {{"max_ratio", m.max_ratio},       {"max_distance_rad", m.max_distance_rad},
-          {"cross_check", m.cross_check},   {"max_error_px", m.max_error_px},
-          {"confidence", m.confidence},     {"max_iterations", m.max_iterations},
-          {"min_inliers", m.min_inliers}};
-}
-
 json PosesSignature(const PhotoReconstructOptions& o, const PhotoWorkspace& ws) {
   if (!ws.model().empty()) return {{"model", ws.model().string()}};
   const ColmapOptions& c = o.colmap;
@@ -45,7 +38,7 @@ json PosesSignature(const PhotoReconstructOptions& o, const PhotoWorkspace& ws) 
           {"sequential_overlap", c.sequential_overlap}, {"max_image_size_px", c.max_image_size_px},
           {"max_num_features", c.max_num_features}, {"min_registered_images", c.min_registered_images},
           {"reproducible", c.reproducible},
-          {"exact_matcher", c.reproducible ? ExactMatcherSignature(c.exact_matcher) : json(nullptr)}};
+          {"exact_matcher", c.reproducible ? c.exact_matcher.ToJson() : json(nullptr)}};
 }
 
 json SceneSignature(const SceneFrameOptions& s) {

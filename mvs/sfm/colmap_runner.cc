@@ -244,11 +244,9 @@ bool ColmapRunner::MatchReproducibly() {
                                          "--match_list_path", list.string(), "--match_type", "inliers",
                                          "--SiftMatching.use_gpu", "0"};
   const ExactMatchOptions& m = options_.exact_matcher;
-  const std::vector<std::string> settings = {fmt::format(
-      "semrec-matcher: interior 1 SIFT px, {} overlap {} ratio {} distance {} cross_check {} error_px {} confidence {} "
-      "iterations {} min_inliers {}",
-      MatcherKindName(matcher_), options_.sequential_overlap, m.max_ratio, m.max_distance_rad, m.cross_check,
-      m.max_error_px, m.confidence, m.max_iterations, m.min_inliers)};
+  const std::vector<std::string> settings = {fmt::format("semrec-matcher: interior 1 SIFT px, {} overlap {}, {}",
+                                                         MatcherKindName(matcher_), options_.sequential_overlap,
+                                                         m.ToJson().dump())};
   const bool outputs_exist = fs::exists(database_path()) && fs::exists(list);
   if (!StepDone("matcher", args, outputs_exist, settings)) {
     // From here on the database's matches are being replaced: a run stopped

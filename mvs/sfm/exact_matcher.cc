@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <set>
 
 #include <Eigen/Core>
@@ -79,6 +78,13 @@ bool ExactMatchOptions::Check(std::string* why) const {
                             "runs least median of squares, ignoring max_error_px)",
                             min_inliers));
   return true;
+}
+
+nlohmann::json ExactMatchOptions::ToJson() const {
+  return {{"max_ratio", max_ratio},       {"max_distance_rad", max_distance_rad},
+          {"cross_check", cross_check},   {"max_error_px", max_error_px},
+          {"confidence", confidence},     {"max_iterations", max_iterations},
+          {"min_inliers", min_inliers}};
 }
 
 FeatureMatches MatchDescriptors(const ImageFeatures& a, const ImageFeatures& b, const ExactMatchOptions& o) {

@@ -28,6 +28,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "mvs/sfm/colmap_database.h"
 
 namespace semrec {
@@ -50,6 +52,9 @@ struct ExactMatchOptions {
   int min_inliers = 15;
 
   bool Check(std::string* why) const;
+  // Every field by name: workspace signatures compare it to decide whether
+  // old matches still hold.
+  nlohmann::json ToJson() const;
 };
 
 // (keypoint index in the first image, keypoint index in the second).

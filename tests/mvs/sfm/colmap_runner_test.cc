@@ -180,6 +180,13 @@ TEST(ColmapRunner, ReproducibleRunNumbersImagesMatchesExactlyAndMapsOnOneThread)
   EXPECT_EQ(run(dir / "ws1", 1), list);
   EXPECT_TRUE(fake.Calls().empty());
   EXPECT_EQ(run(dir / "ws2", 2), list);
+
+  // Another matcher setting: matched and imported again, mapped again.
+  fs::remove(fake.calls);
+  ColmapOptions stricter = FakeOptions(fake);
+  stricter.exact_matcher.max_ratio = 0.5;
+  ColmapRunner(dir / "ws1", dir / "images", stricter).Run();
+  EXPECT_EQ(fake.Calls(), (std::vector<std::string>{"matches_importer", "mapper", "image_undistorter"}));
 }
 
 TEST(ColmapRunner, SwitchingMatchersStartsFromAnEmptyMatchTable) {
