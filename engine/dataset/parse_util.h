@@ -1,4 +1,4 @@
-// Internal helpers of the dataset readers: strict number parsing, line
+// Helpers of the file readers (the dataset readers, mvs/sfm/match_list): strict number parsing, line
 // splitting and a bounds-checked little-endian byte reader, all raising
 // FormatError that names the file and where in it the problem is.
 //

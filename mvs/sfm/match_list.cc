@@ -1,13 +1,13 @@
 #include "mvs/sfm/match_list.h"
 
 #include <cctype>
-#include <limits>
-#include <sstream>
+#include <charconv>
 
 #include <fmt/format.h>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/errors.h"
+#include "engine/dataset/parse_util.h"
 
 namespace semrec {
 namespace fs = std::filesystem;
@@ -40,55 +40,34 @@ void WriteMatchList(const fs::path& path, const std::vector<MatchListEntry>& ent
   WriteTextFileAtomically(path, text);
 }
 
-namespace {
-
-// Splits on white space.
-std::vector<std::string> Words(const std::string& line) {
-  std::istringstream in(line);
-  std::vector<std::string> words;
-  for (std::string w; in >> w;) words.push_back(w);
-  return words;
-}
-
-bool ParseIndex(const std::string& word, int* out) {
-  if (word.empty() || word.size() > 10) return false;
-  long long v = 0;
-  for (char c : word) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + (c - '0');
-  }
-  if (v > std::numeric_limits<int>::max()) return false;
-  *out = static_cast<int>(v);
-  return true;
-}
-
-}  // namespace
-
 std::vector<MatchListEntry> ReadMatchList(const fs::path& path) {
-  std::istringstream in(ReadFileToString(path));
+  const std::string text = ReadFileToString(path);
   std::vector<MatchListEntry> entries;
   bool in_pair = false;
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    const std::vector<std::string> words = Words(line);
-    if (words.empty()) {
+  const std::vector<std::string_view> lines = detail::SplitLines(text);
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const detail::TextLine line(path, k + 1, lines[k]);
+    if (line.tokens.empty()) {
       in_pair = false;
       continue;
     }
-    if (words.size() != 2)
-      throw FormatError(path, fmt::format("line {}: {} words, need two ({})", line_no, words.size(),
-                                          in_pair ? "keypoint indices" : "image names"));
+    if (line.tokens.size() != 2)
+      line.Fail(fmt::format("{} words, need two ({})", line.tokens.size(),
+                            in_pair ? "keypoint indices" : "image names"));
     if (!in_pair) {
-      entries.push_back(MatchListEntry{words[0], words[1], {}});
+      entries.push_back(MatchListEntry{std::string(line.tokens[0]), std::string(line.tokens[1]), {}});
       in_pair = true;
       continue;
     }
-    int i = 0, j = 0;
-    if (!ParseIndex(words[0], &i) || !ParseIndex(words[1], &j))
-      throw FormatError(path, fmt::format("line {}: '{}' is not two keypoint indices (integers >= 0)", line_no,
-                                          line));
-    entries.back().matches.emplace_back(i, j);
+    auto index = [&](std::string_view token) {
+      int v = 0;
+      const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
+      if (ec != std::errc() || end != token.data() + token.size() || v < 0)
+        line.Fail(fmt::format("'{}' is not two keypoint indices (integers >= 0)", line.text));
+      return v;
+    };
+    const int i = index(line.tokens[0]);
+    entries.back().matches.emplace_back(i, index(line.tokens[1]));
   }
   return entries;
 }
