@@ -1,8 +1,8 @@
 // semrec's own feature matcher for COLMAP's SIFT features: exact nearest
 // neighbours and a seeded RANSAC, so that the same features always give the
-// same matches, whatever the thread count. COLMAP 3.8's CPU matcher searches
-// approximately (randomised kd-trees) and verifies with RANSAC seeded from the
-// clock in its worker threads: its matches differ from run to run.
+// same matches, whatever the thread count. COLMAP 3.8's CPU matcher gives
+// other matches on every run, even on one thread (docs/reliability.md,
+// "Reproducible SfM").
 //
 // Matching follows COLMAP's CPU matcher: descriptors are the database's bytes
 // (COLMAP's unit-length SIFT vectors × 512); the distance of two is the angle
@@ -70,11 +70,11 @@ FeatureMatches VerifyMatches(const ImageFeatures& a, const ImageFeatures& b, con
                              const ExactMatchOptions& options);
 
 // The keypoints of `f` at least `border_px` inside a width × height image,
-// and in `kept` (may be null) their indices in `f`. COLMAP's CPU SIFT reads
-// past the last pixel for keypoints on the image's edge, so their descriptors
-// change from run to run (measured: 7 of 115 000 on Sceaux, every one within
-// 0.5 px of the bottom row); they are left out of matching. A width or
-// height of 0 keeps every keypoint.
+// and in `kept` (may be null) their indices in `f`. The descriptors COLMAP's
+// CPU SIFT gives keypoints on the image's edge change from run to run
+// (measured: 7 of 129 142 on Sceaux, every one within 0.5 px of the bottom
+// row); they are left out of matching. A width or height of 0 keeps every
+// keypoint.
 ImageFeatures InteriorFeatures(const ImageFeatures& f, int width, int height, double border_px,
                                std::vector<int>* kept);
 
