@@ -5,13 +5,14 @@
 #include <string>
 
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
+#include <opencv2/core.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include "engine/core/errors.h"
 #include "mvs/stereo/depth_filters.h"
+#include "mvs/stereo/homography_warp.h"
 #include "mvs/stereo/stereo_io.h"
 #include "mvs/stereo/zncc_cv.h"
 
@@ -20,6 +21,7 @@ namespace {
 
 using stereo_detail::ReferenceStats;
 using stereo_detail::WindowMoments;
+using stereo_detail::WarpBilinear;
 using stereo_detail::WindowStats;
 
 // Rows per parallel task. Fixed (not derived from the thread count) so that
@@ -138,8 +140,7 @@ void SweepStrip(const SweepContext& ctx, int y0, int y1, float* out_depth, float
       std::fill(best.begin(), best.end(), kNoCost);
       for (const Neighbor& n : ctx.neighbors) {
         const cv::Mat m = StripHomography(n, ctx.k_ref_inv, f.normal, d, e0);
-        cv::warpPerspective(n.image, warped, m, cv::Size(w, e1 - e0),
-                            cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+        WarpBilinear(n.image, m.ptr<double>(0), e1 - e0, w, &warped);
         WindowMoments(ref_ext, warped, o.window_px, &products, &moments);
         const double* h = m.ptr<double>(0);
         const float u_max = static_cast<float>(n.image.cols - 1 - r);

@@ -6,6 +6,8 @@ list(APPEND SEMREC_MVS_SOURCES
   stereo/depth_fill.cc
   stereo/depth_filters.cc
   stereo/depth_maps.cc
+  stereo/homography_warp.cc
+  stereo/homography_warp.h  # internal: includes OpenCV, not installed
   stereo/plane_sweep.cc
   stereo/plane_sweep_options.cc
   stereo/stereo_io.cc
@@ -27,3 +29,7 @@ list(APPEND SEMREC_MVS_HEADERS
 # Results do not change (element-wise IEEE operations either way).
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/plane_sweep.cc
                             PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The warp's AVX2 and scalar paths must round alike; no fused multiply-adds
+# even where the build targets a CPU that has them (-march=native).
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/homography_warp.cc
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
