@@ -1,5 +1,6 @@
 #include "pipeline/photo_reconstruct.h"
 
+#include <algorithm>
 #include <chrono>
 #include <system_error>
 
@@ -14,7 +15,9 @@
 #include "mvs/sfm/depth_roi.h"
 #include "mvs/sfm/image_folder.h"
 #include "mvs/sfm/posed_dataset.h"
+#include "mvs/sfm/scene_frame.h"
 #include "mvs/stereo/depth_maps.h"
+#include "mvs/stereo/view_selection.h"
 #include "pipeline/grid_choice.h"
 #include "pipeline/photo_workspace.h"
 
@@ -53,6 +56,48 @@ json SceneSignature(const SceneFrameOptions& s) {
           {"roi_margin", s.roi_margin},
           {"scale_m_per_unit", s.scale_m_per_unit},
           {"camera_height_m", s.camera_height_m}};
+}
+
+json RoiJson(const Eigen::AlignedBox3d& roi) {
+  return roi.isEmpty() ? json(nullptr) : json{Vec(roi.min()), Vec(roi.max())};
+}
+
+// The options of SceneSignature that only move the region of interest.
+constexpr const char* kRegionKeys[] = {"roi", "roi_percentile", "roi_margin"};
+
+// True when two dataset signatures differ at most in the region's options:
+// the poses, the frame and the images are then those of the workspace.
+bool SameBesidesRegion(json stored, json now) {
+  now = json::parse(now.dump());  // compare as stored text, as PhotoWorkspace::StageDone does
+  for (json* j : {&stored, &now})
+    if (j->is_object() && j->contains("scene") && (*j)["scene"].is_object())
+      for (const char* key : kRegionKeys) (*j)["scene"].erase(key);
+  return stored.dump() == now.dump();
+}
+
+// Only the region's options changed: the region is computed again from the
+// workspace's aligned sparse points (as the scene frame computed it), or from
+// its depth maps where there are no points, and written into
+// scene_frame.json and dataset.json; the maps stay.
+void UpdateRegion(const fs::path& dataset_dir, const SceneFrameOptions& scene) {
+  Dataset d = ReadSemrecDataset(dataset_dir);
+  const fs::path frame_file = dataset_dir / "scene_frame.json";
+  SceneFrame frame = ReadSceneFrame(frame_file);
+  std::vector<Eigen::Vector3d> points;
+  for (const SparsePoint& p : d.points) points.push_back(p.xyz);
+  frame.roi = RegionOfInterest(points, scene, frame.ground_input.has_value() && scene.align_up);
+  d.roi = frame.roi;
+  const bool has_depth = std::any_of(d.views.begin(), d.views.end(), [](const View& v) { return !v.depth_path.empty(); });
+  if (d.roi.isEmpty() && has_depth) d.roi = RoiFromDepthMaps(d, scene.roi_percentile, scene.roi_margin);
+  WriteSceneFrame(frame, frame_file);
+  WriteSemrecDataset(d, dataset_dir);  // dataset.json last: what the later stages read
+  if (d.roi.isEmpty()) {
+    SEMREC_LOG_INFO("region of interest: none yet (no sparse points); the depth maps will give it");
+  } else {
+    SEMREC_LOG_INFO("only the region of interest changed: ({:.2f}, {:.2f}, {:.2f}) .. ({:.2f}, {:.2f}, {:.2f}); "
+                    "poses and maps are kept", d.roi.min().x(), d.roi.min().y(), d.roi.min().z(), d.roi.max().x(),
+                    d.roi.max().y(), d.roi.max().z());
+  }
 }
 
 json StereoSignature(const PlaneSweepOptions& s) {
@@ -236,8 +281,24 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
   const json poses_sig = PosesSignature(o, ws);
   const json dataset_sig = {
       {"poses", poses_sig}, {"scene", SceneSignature(o.scene)}, {"max_image_size_px", o.max_image_size_px}};
-  if (ws.StageDone("dataset", dataset_sig) && IsSemrecDataset(ws.dataset_dir())) {
+  const json stages_before = ws.Stages();
+  const json stored_dataset_sig =
+      stages_before.contains("dataset") ? stages_before["dataset"].value("signature", json()) : json();
+  const bool region_only = IsSemrecDataset(ws.dataset_dir()) && stages_before.contains("dataset") &&
+                           SameBesidesRegion(stored_dataset_sig, dataset_sig) &&
+                           stored_dataset_sig.dump() != json::parse(dataset_sig.dump()).dump();
+  if (!region_only && ws.StageDone("dataset", dataset_sig) && IsSemrecDataset(ws.dataset_dir())) {
     seconds["poses"] = seconds["dataset"] = "cached";
+  } else if (region_only) {
+    // --roi and its percentiles only bound the grid (and the depth range of
+    // views with few points, which the depth stage's signature then holds).
+    CheckCancel(o.cancel_flag, "dataset");
+    ws.ForgetFrom("fusion");
+    const auto start = std::chrono::steady_clock::now();
+    UpdateRegion(ws.dataset_dir(), o.scene);
+    seconds["poses"] = "cached";
+    seconds["dataset"] = Since(start);
+    ws.MarkStageDone("dataset", dataset_sig, seconds["dataset"].get<double>());
   } else {
     CheckCancel(o.cancel_flag, "poses");
     ws.ForgetFrom("poses");
@@ -252,7 +313,12 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     ws.MarkStageDone("dataset", dataset_sig, seconds["dataset"].get<double>());
   }
 
-  const json depth_sig = StereoSignature(o.stereo);
+  // The depth maps depend on the region only where a view's depth range
+  // comes from it; the stage then records the region it used.
+  json depth_sig = StereoSignature(o.stereo);
+  if (const json stages = ws.Stages(); stages.contains("depth") && stages["depth"].contains("signature") &&
+                                       stages["depth"]["signature"].contains("roi"))
+    depth_sig["roi"] = RoiJson(ReadSemrecDataset(ws.dataset_dir()).roi);
   if (ws.StageDone("depth", depth_sig)) {
     seconds["depth"] = "cached";
   } else {
@@ -262,10 +328,12 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     PlaneSweepOptions stereo = o.stereo;
     stereo.overwrite = stereo.overwrite || changed;
     const auto start = std::chrono::steady_clock::now();
+    const Dataset posed = ReadSemrecDataset(ws.dataset_dir());
+    depth_sig.erase("roi");
+    if (DepthRangesUseRoi(posed, o.stereo)) depth_sig["roi"] = RoiJson(posed.roi);
     // ComputeDepthMaps reports its own progress; the callback only relays Ctrl-C.
-    const DepthMapsSummary s =
-        ComputeDepthMaps(ReadSemrecDataset(ws.dataset_dir()), ws.dataset_dir(), stereo,
-                         [&](int, int) { return !(o.cancel_flag && o.cancel_flag->load()); });
+    const DepthMapsSummary s = ComputeDepthMaps(posed, ws.dataset_dir(), stereo,
+                                                [&](int, int) { return !(o.cancel_flag && o.cancel_flag->load()); });
     SEMREC_LOG_INFO("depth maps: {} computed, {} kept, {} views without neighbours, {:.1f}% pixels with depth",
                     s.computed, s.skipped, s.without_neighbors,
                     s.total_px > 0 ? 100.0 * static_cast<double>(s.valid_px) / static_cast<double>(s.total_px) : 0.0);

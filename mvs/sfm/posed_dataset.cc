@@ -109,7 +109,7 @@ Dataset WritePosedDataset(Dataset posed, const fs::path& out, const SceneFrameOp
   ApplySceneFrame(frame, &posed);
   std::error_code ec;
   fs::remove(out / kSemrecDatasetFile, ec);  // incomplete until written again below
-  WriteTextFileAtomically(out / "scene_frame.json", frame.ToJson().dump(2) + "\n");
+  WriteSceneFrame(frame, out / "scene_frame.json");
   WriteSemrecDataset(posed, out);
   SEMREC_LOG_INFO("wrote dataset {} ({} views, {} points)", out.string(), posed.views.size(), posed.points.size());
   return ReadSemrecDataset(out);

@@ -160,6 +160,22 @@ nlohmann::json SceneFrame::ToJson() const {
   return j;
 }
 
+Eigen::AlignedBox3d RegionOfInterest(const std::vector<Eigen::Vector3d>& aligned, const SceneFrameOptions& o,
+                                     bool ground_at_origin) {
+  if (!o.roi.isEmpty()) return o.roi;
+  if (aligned.empty()) return Eigen::AlignedBox3d();
+  Eigen::Vector3d lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = Percentile(Axis(aligned, a), o.roi_percentile);
+    hi[a] = Percentile(Axis(aligned, a), 100.0 - o.roi_percentile);
+  }
+  const Eigen::Vector3d margin = o.roi_margin * (hi - lo);
+  lo -= margin;
+  hi += margin;
+  if (ground_at_origin) lo.z() = std::min(lo.z(), -margin.z());
+  return Eigen::AlignedBox3d(lo, hi);
+}
+
 SceneFrame EstimateSceneFrame(const Dataset& dataset, const SceneFrameOptions& o) {
   std::string why;
   if (!o.Check(&why)) throw ValueError(why);
@@ -204,22 +220,10 @@ SceneFrame EstimateSceneFrame(const Dataset& dataset, const SceneFrameOptions& o
     if (f.ground_input) origin.z() = -(*f.ground_input)[3];  // n = up: rotated ground is z = -d
     f.aligned_from_input = Rigid3d(r, -origin);
   }
-  if (!o.roi.isEmpty()) {
-    f.roi = o.roi;
-  } else if (!pts.empty()) {
-    std::vector<Eigen::Vector3d> aligned;
+  std::vector<Eigen::Vector3d> aligned;
+  if (o.roi.isEmpty())
     for (const auto& p : pts) aligned.push_back(f.aligned_from_input * p);
-    Eigen::Vector3d lo, hi;
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = Percentile(Axis(aligned, a), o.roi_percentile);
-      hi[a] = Percentile(Axis(aligned, a), 100.0 - o.roi_percentile);
-    }
-    const Eigen::Vector3d margin = o.roi_margin * (hi - lo);
-    lo -= margin;
-    hi += margin;
-    if (f.ground_input && o.align_up) lo.z() = std::min(lo.z(), -margin.z());  // ground at z = 0
-    f.roi = Eigen::AlignedBox3d(lo, hi);
-  }
+  f.roi = RegionOfInterest(aligned, o, f.ground_input && o.align_up);
   if (o.scale_m_per_unit > 0) {
     f.scale_m_per_unit = o.scale_m_per_unit;
     f.scale_known = true;
@@ -245,33 +249,111 @@ void ApplySceneFrame(const SceneFrame& frame, Dataset* dataset) {
   dataset->scale_known = frame.scale_known;
 }
 
-Rigid3d ReadAlignedFromInput(const std::filesystem::path& path) {
-  const std::string text = ReadFileToString(path);
-  CheckJsonDepth(text, path);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) throw FormatError(path, "not valid JSON");
-  auto numbers = [&](const char* key, size_t n) {
-    const nlohmann::json* v = nullptr;
-    if (j.is_object() && j.contains("aligned_from_input") && j["aligned_from_input"].is_object() &&
-        j["aligned_from_input"].contains(key))
-      v = &j["aligned_from_input"][key];
+namespace {
+
+// Reads scene_frame.json's keys with messages that name the file and the key.
+class FrameJson {
+ public:
+  explicit FrameJson(const std::filesystem::path& path) : path_(path) {
+    const std::string text = ReadFileToString(path);
+    CheckJsonDepth(text, path);
+    j_ = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (j_.is_discarded()) throw FormatError(path, "not valid JSON");
+  }
+
+  // j[key] (or j[key][sub]); nullptr when absent.
+  const nlohmann::json* Find(const char* key, const char* sub = nullptr) const {
+    if (!j_.is_object() || !j_.contains(key)) return nullptr;
+    const nlohmann::json& v = j_[key];
+    if (!sub) return &v;
+    return v.is_object() && v.contains(sub) ? &v[sub] : nullptr;
+  }
+  static std::string Name(const char* key, const char* sub) {
+    return sub ? fmt::format("{}.{}", key, sub) : std::string(key);
+  }
+  std::vector<double> Numbers(const char* key, const char* sub, size_t n) const {
+    const nlohmann::json* v = Find(key, sub);
     if (!v || !v->is_array() || v->size() != n)
-      throw FormatError(path, fmt::format("aligned_from_input.{} must be an array of {} numbers", key, n));
+      throw FormatError(path_, fmt::format("{} must be an array of {} numbers", Name(key, sub), n));
     std::vector<double> out;
     for (const auto& x : *v) {
       if (!x.is_number() || !std::isfinite(x.get<double>()))
-        throw FormatError(path, fmt::format("aligned_from_input.{} holds {}, not a finite number", key, x.dump()));
+        throw FormatError(path_, fmt::format("{} holds {}, not a finite number", Name(key, sub), x.dump()));
       out.push_back(x.get<double>());
     }
     return out;
-  };
-  const std::vector<double> q = numbers("qvec", 4), t = numbers("tvec", 3);
+  }
+  Eigen::Vector3d Vec3(const char* key, const char* sub = nullptr) const {
+    const std::vector<double> v = Numbers(key, sub, 3);
+    return {v[0], v[1], v[2]};
+  }
+  bool IsNull(const char* key) const {
+    const nlohmann::json* v = Find(key);
+    if (!v) throw FormatError(path_, fmt::format("{} is missing", key));
+    return v->is_null();
+  }
+  double Number(const char* key) const {
+    const nlohmann::json* v = Find(key);
+    if (!v || !v->is_number() || !std::isfinite(v->get<double>()))
+      throw FormatError(path_, fmt::format("{} must be a finite number", key));
+    return v->get<double>();
+  }
+  const nlohmann::json& Get(const char* key, bool (nlohmann::json::*is)() const noexcept,
+                            const char* what) const {
+    const nlohmann::json* v = Find(key);
+    if (!v || !((*v).*is)()) throw FormatError(path_, fmt::format("{} must be {}", key, what));
+    return *v;
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  nlohmann::json j_;
+};
+
+Rigid3d AlignedFromInput(const FrameJson& j) {
+  const std::vector<double> q = j.Numbers("aligned_from_input", "qvec", 4);
+  const std::vector<double> t = j.Numbers("aligned_from_input", "tvec", 3);
   Eigen::Quaterniond rotation(q[0], q[1], q[2], q[3]);
   const double norm = rotation.norm();
   if (std::abs(norm - 1.0) > 1e-6)
-    throw FormatError(path, fmt::format("aligned_from_input.qvec has norm {}, not 1", norm));
+    throw FormatError(j.path(), fmt::format("aligned_from_input.qvec has norm {}, not 1", norm));
   rotation.normalize();
   return Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]));
+}
+
+}  // namespace
+
+Rigid3d ReadAlignedFromInput(const std::filesystem::path& path) { return AlignedFromInput(FrameJson(path)); }
+
+SceneFrame ReadSceneFrame(const std::filesystem::path& path) {
+  const FrameJson j(path);
+  SceneFrame f;
+  f.up_input = j.Vec3("up_input");
+  f.camera_up_input = j.Vec3("camera_up_input");
+  f.up_method = j.Get("up_method", &nlohmann::json::is_string, "a string").get<std::string>();
+  if (!j.IsNull("ground_input")) {
+    const std::vector<double> g = j.Numbers("ground_input", nullptr, 4);
+    f.ground_input = Eigen::Vector4d(g[0], g[1], g[2], g[3]);
+  }
+  f.ground_support = j.Number("ground_support");
+  f.aligned_from_input = AlignedFromInput(j);
+  if (!j.IsNull("roi")) {
+    const Eigen::Vector3d lo = j.Vec3("roi", "min"), hi = j.Vec3("roi", "max");
+    if (!(lo.array() <= hi.array()).all())
+      throw FormatError(path, fmt::format("roi.min ({}, {}, {}) is not below roi.max ({}, {}, {})", lo.x(), lo.y(),
+                                          lo.z(), hi.x(), hi.y(), hi.z()));
+    f.roi = Eigen::AlignedBox3d(lo, hi);
+  }
+  f.scale_m_per_unit = j.Number("scale_m_per_unit");
+  if (!(f.scale_m_per_unit > 0))
+    throw FormatError(path, fmt::format("scale_m_per_unit = {} must be > 0", f.scale_m_per_unit));
+  f.scale_known = j.Get("scale_known", &nlohmann::json::is_boolean, "true or false").get<bool>();
+  return f;
+}
+
+void WriteSceneFrame(const SceneFrame& frame, const std::filesystem::path& path) {
+  WriteTextFileAtomically(path, frame.ToJson().dump(2) + "\n");
 }
 
 }  // namespace semrec

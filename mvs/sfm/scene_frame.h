@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -76,6 +77,13 @@ struct SceneFrame {
   nlohmann::json ToJson() const;
 };
 
+// The region of interest of points already in the aligned frame: options.roi
+// when given, else the per-axis percentiles grown by the margin, and down to
+// z = −margin when `ground_at_origin` (a ground plane was found and aligned to
+// z = 0). Empty when nothing is given and there are no points.
+Eigen::AlignedBox3d RegionOfInterest(const std::vector<Eigen::Vector3d>& aligned_points,
+                                     const SceneFrameOptions& options, bool ground_at_origin);
+
 // Throws ValueError when the options fail Check() or the dataset has no view.
 // Without sparse points the up comes from the cameras and the ROI stays empty
 // unless given.
@@ -90,5 +98,13 @@ void ApplySceneFrame(const SceneFrame& frame, Dataset* dataset);
 // input poses' world into the workspace's z-up frame. Throws IoError /
 // FormatError naming the file and the key.
 Rigid3d ReadAlignedFromInput(const std::filesystem::path& path);
+
+// The whole frame back from a scene_frame.json (the reader of ToJson's
+// format, docs/formats.md); throws IoError / FormatError naming the file and
+// the key that is missing or malformed.
+SceneFrame ReadSceneFrame(const std::filesystem::path& path);
+
+// Writes frame.ToJson() to `path` atomically (temp file, then rename).
+void WriteSceneFrame(const SceneFrame& frame, const std::filesystem::path& path);
 
 }  // namespace semrec

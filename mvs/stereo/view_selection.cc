@@ -167,6 +167,7 @@ ViewDepthRange ComputeViewDepthRange(const Dataset& d, int view, const PlaneSwee
     r.max_depth = zmax;
     r.min_depth = std::max(zmin, o.roi_near_fraction * zmax);
     r.source = "roi";
+    r.used_roi = true;
   } else {
     throw ValueError(fmt::format("view '{}': no depth range: it sees {} sparse points "
                                  "(min_sparse_points = {}) and the dataset has no region of "
@@ -189,6 +190,7 @@ ViewDepthRange ComputeViewDepthRange(const Dataset& d, int view, const PlaneSwee
         hmin = std::min(hmin, h);
       }
       r.min_height = hmin;
+      r.used_roi = true;
     }
     if (hmax > 0) {
       // Planes through the camera centre are degenerate: keep them away.
@@ -198,6 +200,17 @@ ViewDepthRange ComputeViewDepthRange(const Dataset& d, int view, const PlaneSwee
     }
   }
   return r;
+}
+
+bool DepthRangesUseRoi(const Dataset& d, const PlaneSweepOptions& o) {
+  for (int v = 0; v < static_cast<int>(d.views.size()); ++v) {
+    try {
+      if (ComputeViewDepthRange(d, v, o).used_roi) return true;
+    } catch (const ValueError&) {
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace semrec

@@ -48,6 +48,7 @@ struct ViewDepthRange {
   double min_height = 0.0;
   double max_height = 0.0;
   std::string source;  // "options", "sparse" or "roi": where the depth range came from
+  bool used_roi = false;  // the depth range or the ground heights came from the ROI's corners
 };
 
 // Depth range of a view: the options' manual range, else the depth
@@ -58,5 +59,12 @@ struct ViewDepthRange {
 // naming the view when there is no source or the ROI lies behind the camera.
 ViewDepthRange ComputeViewDepthRange(const Dataset& dataset, int view,
                                      const PlaneSweepOptions& options);
+
+// True when some view's depth range or ground heights come from the
+// dataset's region of interest (views that see too few sparse points): its
+// depth maps then change with the region. Also true when a view has no depth
+// range at all (ComputeViewDepthRange throws), so that callers that key cached
+// maps on this rerun the stereo, which then reports the view.
+bool DepthRangesUseRoi(const Dataset& dataset, const PlaneSweepOptions& options);
 
 }  // namespace semrec

@@ -16,6 +16,7 @@
 #include "engine/image/label_png_io.h"
 #include "engine/image/map_io.h"
 #include "engine/synth/synth.h"
+#include "mvs/sfm/scene_frame.h"
 #include "pipeline/photo_workspace.h"
 #include "tests/mvs/sfm/fake_colmap.h"
 #include "tests/mvs/stereo/textured_plane.h"
@@ -143,10 +144,11 @@ std::int64_t PixelsWithDepth(const Dataset& d, const fs::path& root) {
   return n;
 }
 
-TEST(PhotoReconstruct, FillStageRunsBeforeTheFusionAndOffFusesAgain) {
-  // Given poses (four views of a textured plane, a semrec dataset), stereo,
-  // imported labels as scores, then the fill stage; no COLMAP needed.
-  testing::ScratchDir dir;
+// Given poses without sparse points (four views of a textured plane, a
+// semrec dataset in dir/planes, every pixel labelled "building" in
+// dir/labels) and options that run stereo, imported labels as scores, the
+// fill and a quick semantic fusion; no COLMAP needed.
+PhotoReconstructOptions PlaneViewsOptions(const fs::path& dir) {
   const fs::path given = dir / "planes";
   using testing::PoseAt;
   using testing::TestCamera;
@@ -191,7 +193,12 @@ TEST(PhotoReconstruct, FillStageRunsBeforeTheFusionAndOffFusesAgain) {
   o.fusion.checkpoint_interval = 0;
   o.fusion.write_meshes = false;
   o.fusion.write_slices = false;
+  return o;
+}
 
+TEST(PhotoReconstruct, FillStageRunsBeforeTheFusionAndOffFusesAgain) {
+  testing::ScratchDir dir;
+  PhotoReconstructOptions o = PlaneViewsOptions(dir.path());
   const PhotoReconstructResult first = ReconstructPhotos(o);
   ASSERT_TRUE(first.stage_seconds["fill"].is_number()) << first.stage_seconds.dump();
   const Dataset ws_dataset = ReadSemrecDataset(dir / "ws" / "dataset");
@@ -219,6 +226,54 @@ TEST(PhotoReconstruct, FillStageRunsBeforeTheFusionAndOffFusesAgain) {
   EXPECT_TRUE(again.stage_seconds["fill"].is_number());
   EXPECT_TRUE(again.stage_seconds["fusion"].is_number());
   EXPECT_EQ(ReconstructPhotos(o).stage_seconds["fill"], "cached");
+}
+
+// A new region of interest only moves the grid: depth, scores and fill are
+// kept and the fusion runs again, unless a view's depth range came from the
+// region (then its maps depend on it and the stereo runs again too).
+TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
+  testing::ScratchDir dir;
+  PhotoReconstructOptions o = PlaneViewsOptions(dir.path());
+  const fs::path dataset_dir = dir / "ws" / "dataset";
+  const PhotoReconstructResult first = ReconstructPhotos(o);
+  ASSERT_TRUE(first.stage_seconds["depth"].is_number()) << first.stage_seconds.dump();
+  const Eigen::AlignedBox3d from_maps = ReadSemrecDataset(dataset_dir).roi;  // no points: the depth maps'
+  ASSERT_FALSE(from_maps.isEmpty());
+
+  const Eigen::AlignedBox3d small(Eigen::Vector3d(-1, -1, 4), Eigen::Vector3d(1, 1, 6));
+  o.scene.roi = small;
+  const PhotoReconstructResult moved = ReconstructPhotos(o);
+  for (const char* stage : {"poses", "depth", "scores", "fill"})
+    EXPECT_EQ(moved.stage_seconds[stage], "cached") << stage << ": " << moved.stage_seconds.dump();
+  EXPECT_TRUE(moved.stage_seconds["dataset"].is_number()) << moved.stage_seconds.dump();
+  EXPECT_TRUE(moved.stage_seconds["fusion"].is_number()) << moved.stage_seconds.dump();
+  EXPECT_TRUE(ReadSemrecDataset(dataset_dir).roi.isApprox(small));
+  EXPECT_TRUE(ReadSceneFrame(dataset_dir / "scene_frame.json").roi.isApprox(small));
+  // The grid is the new region's: 2 x 2 x 2 m of 0.5 m voxels.
+  const nlohmann::json grid = moved.summary["grid"];
+  EXPECT_EQ(grid["dims"], nlohmann::json({4, 4, 4})) << moved.summary.dump();
+  EXPECT_EQ(ReconstructPhotos(o).stage_seconds["fusion"], "cached");
+
+  o.scene.roi = Eigen::AlignedBox3d();  // back to the estimate: no points, so the depth maps' region again
+  const PhotoReconstructResult back = ReconstructPhotos(o);
+  EXPECT_EQ(back.stage_seconds["depth"], "cached") << back.stage_seconds.dump();
+  const Eigen::AlignedBox3d again = ReadSemrecDataset(dataset_dir).roi;
+  EXPECT_LT((again.min() - from_maps.min()).norm(), 1e-9);
+  EXPECT_LT((again.max() - from_maps.max()).norm(), 1e-9);
+
+  // Without a manual depth range the views (no sparse points) sweep the
+  // region's depths: their maps then follow the region.
+  testing::ScratchDir dir2;
+  PhotoReconstructOptions r = PlaneViewsOptions(dir2.path());
+  r.stereo.min_depth_m = r.stereo.max_depth_m = 0;
+  r.scene.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-4, -4, 3), Eigen::Vector3d(4, 4, 8));
+  ASSERT_TRUE(ReconstructPhotos(r).stage_seconds["depth"].is_number());
+  EXPECT_EQ(ReconstructPhotos(r).stage_seconds["depth"], "cached");
+  r.scene.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-4, -4, 3.5), Eigen::Vector3d(4, 4, 7));
+  const PhotoReconstructResult swept = ReconstructPhotos(r);
+  EXPECT_EQ(swept.stage_seconds["poses"], "cached") << swept.stage_seconds.dump();
+  EXPECT_TRUE(swept.stage_seconds["depth"].is_number()) << swept.stage_seconds.dump();
+  EXPECT_EQ(ReconstructPhotos(r).stage_seconds["depth"], "cached");
 }
 
 TEST(PhotoReconstruct, SemanticFusionWithoutScoresIsAnOptionError) {

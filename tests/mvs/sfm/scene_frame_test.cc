@@ -1,5 +1,7 @@
 #include "mvs/sfm/scene_frame.h"
 
+#include <functional>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -162,6 +164,89 @@ TEST(SceneFrame, AlignedFromInputRoundTripsThroughJson) {
   const Rigid3d back = ReadAlignedFromInput(dir / "scene_frame.json");
   const Eigen::Vector3d x(1.5, -2.0, 0.25);
   EXPECT_LT((back * x - f.aligned_from_input * x).norm(), 1e-9);
+}
+
+TEST(SceneFrame, WholeFrameRoundTripsThroughJson) {
+  for (const bool ground : {true, false}) {
+    SceneFrameOptions o;
+    const SceneFrame f = EstimateSceneFrame(MakeScene(ground, 1).dataset, o);
+    ASSERT_EQ(f.ground_input.has_value(), ground);
+    testing::ScratchDir dir;
+    WriteSceneFrame(f, dir / "scene_frame.json");
+    const SceneFrame back = ReadSceneFrame(dir / "scene_frame.json");
+    EXPECT_LT((back.up_input - f.up_input).norm(), 1e-12);
+    EXPECT_LT((back.camera_up_input - f.camera_up_input).norm(), 1e-12);
+    EXPECT_EQ(back.up_method, f.up_method);
+    ASSERT_EQ(back.ground_input.has_value(), ground);
+    if (ground) {
+      EXPECT_LT((*back.ground_input - *f.ground_input).norm(), 1e-12);
+    }
+    EXPECT_EQ(back.ground_support, f.ground_support);
+    const Eigen::Vector3d x(1.5, -2.0, 0.25);
+    EXPECT_LT((back.aligned_from_input * x - f.aligned_from_input * x).norm(), 1e-9);
+    EXPECT_LT((back.roi.min() - f.roi.min()).norm(), 1e-12);
+    EXPECT_LT((back.roi.max() - f.roi.max()).norm(), 1e-12);
+    EXPECT_EQ(back.scale_m_per_unit, f.scale_m_per_unit);
+    EXPECT_EQ(back.scale_known, f.scale_known);
+  }
+  SceneFrame empty;  // no ground, no region
+  empty.up_method = "given";
+  testing::ScratchDir dir;
+  WriteSceneFrame(empty, dir / "f.json");
+  const SceneFrame back = ReadSceneFrame(dir / "f.json");
+  EXPECT_FALSE(back.ground_input.has_value());
+  EXPECT_TRUE(back.roi.isEmpty());
+}
+
+// The region a photo workspace recomputes when only --roi options change is
+// the one the frame estimate gives, from the points already aligned.
+TEST(SceneFrame, RegionOfAlignedPointsIsTheEstimatesRegion) {
+  for (const bool ground : {true, false}) {
+    const Dataset input = MakeScene(ground, 1).dataset;
+    SceneFrameOptions o;
+    o.roi_percentile = 5;
+    o.roi_margin = 0.2;
+    const SceneFrame f = EstimateSceneFrame(input, o);
+    std::vector<Eigen::Vector3d> aligned;
+    for (const SparsePoint& p : input.points) aligned.push_back(f.aligned_from_input * p.xyz);
+    const Eigen::AlignedBox3d roi = RegionOfInterest(aligned, o, f.ground_input.has_value());
+    EXPECT_LT((roi.min() - f.roi.min()).norm(), 1e-9) << ground;
+    EXPECT_LT((roi.max() - f.roi.max()).norm(), 1e-9) << ground;
+    if (ground) {
+      EXPECT_LT(roi.min().z(), 0.0);  // the ground (z = 0) stays inside
+    }
+  }
+  SceneFrameOptions given;
+  given.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -2, -3), Eigen::Vector3d(1, 2, 3));
+  EXPECT_TRUE(RegionOfInterest({}, given, false).isApprox(given.roi));
+  EXPECT_TRUE(RegionOfInterest({}, SceneFrameOptions{}, true).isEmpty());
+}
+
+TEST(SceneFrame, BadWholeFramesNameTheKey) {
+  const SceneFrame f = EstimateSceneFrame(MakeScene(true, 1).dataset, SceneFrameOptions{});
+  testing::ScratchDir dir;
+  auto expect_error = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& expected) {
+    nlohmann::json j = f.ToJson();
+    edit(j);
+    WriteTextFileAtomically(dir / "f.json", j.dump());
+    try {
+      ReadSceneFrame(dir / "f.json");
+      ADD_FAILURE() << "no error for " << j.dump();
+    } catch (const FormatError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("f.json"), std::string::npos) << what;
+      EXPECT_NE(what.find(expected), std::string::npos) << what;
+    }
+  };
+  expect_error([](nlohmann::json& j) { j.erase("up_input"); }, "up_input must be an array of 3");
+  expect_error([](nlohmann::json& j) { j.erase("ground_input"); }, "ground_input is missing");
+  expect_error([](nlohmann::json& j) { j["ground_input"] = {1, 2}; }, "ground_input must be an array of 4");
+  expect_error([](nlohmann::json& j) { j["up_method"] = 3; }, "up_method must be a string");
+  expect_error([](nlohmann::json& j) { j["roi"]["min"] = {9, 9, 9}; }, "roi.min (9, 9, 9) is not below");
+  expect_error([](nlohmann::json& j) { j["roi"].erase("max"); }, "roi.max must be an array of 3");
+  expect_error([](nlohmann::json& j) { j["scale_m_per_unit"] = 0; }, "scale_m_per_unit = 0 must be > 0");
+  expect_error([](nlohmann::json& j) { j["scale_known"] = "yes"; }, "scale_known must be true or false");
+  expect_error([](nlohmann::json& j) { j["aligned_from_input"]["qvec"] = {2, 0, 0, 0}; }, "norm 2");
 }
 
 TEST(SceneFrame, BadSceneFrameFilesNameTheFileAndTheKey) {

@@ -118,5 +118,29 @@ TEST(ComputeViewDepthRange, RoiAndGroundHeights) {
   }
 }
 
+// Which datasets' depth maps depend on their region: those with a view whose
+// range (or ground heights) falls back to the ROI's corners.
+TEST(DepthRangesUseRoi, OnlyWhenAViewFallsBackToTheRegion) {
+  Dataset d = LineOfViews({0.0, 1.0});
+  d.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-5, -1, 4), Eigen::Vector3d(5, 2, 20));
+  PlaneSweepOptions o;
+  for (int i = 1; i <= 100; ++i) AddPoints(&d, 1, {1, 2}, static_cast<double>(i));
+  EXPECT_FALSE(ComputeViewDepthRange(d, 0, o).used_roi);
+  EXPECT_FALSE(DepthRangesUseRoi(d, o));  // both views see enough points
+  d.up = Eigen::Vector3d(0, -1, 0);       // points at y = 0, the cameras' height: no heights
+  EXPECT_TRUE(ComputeViewDepthRange(d, 0, o).used_roi);
+  EXPECT_EQ(ComputeViewDepthRange(d, 0, o).source, "sparse");  // the range itself does not
+  EXPECT_TRUE(DepthRangesUseRoi(d, o));
+  d.up.reset();
+  Dataset few = d;
+  few.points.resize(static_cast<size_t>(o.min_sparse_points) - 1);  // both views fall back
+  EXPECT_TRUE(DepthRangesUseRoi(few, o));
+  o.min_depth_m = 2;  // a manual range: the region no longer matters
+  o.max_depth_m = 8;
+  EXPECT_FALSE(DepthRangesUseRoi(few, o));
+  Dataset nothing = LineOfViews({0.0});  // no range at all: the stereo must run and report it
+  EXPECT_TRUE(DepthRangesUseRoi(nothing, PlaneSweepOptions{}));
+}
+
 }  // namespace
 }  // namespace semrec
