@@ -76,28 +76,37 @@ bool SameBesidesRegion(json stored, json now) {
 }
 
 // Only the region's options changed: the region is computed again from the
-// workspace's aligned sparse points (as the scene frame computed it), or from
-// its depth maps where there are no points, and written into
-// scene_frame.json and dataset.json; the maps stay.
-void UpdateRegion(const fs::path& dataset_dir, const SceneFrameOptions& scene) {
-  Dataset d = ReadSemrecDataset(dataset_dir);
+// workspace's aligned sparse points (as the scene frame computed it) and
+// written into scene_frame.json, and into dataset.json's `roi` (where the
+// depth maps bound the region when there are no points and `maps_complete`).
+void UpdateRegion(const fs::path& dataset_dir, const SceneFrameOptions& scene, bool maps_complete) {
+  const Dataset d = ReadSemrecDataset(dataset_dir);
   const fs::path frame_file = dataset_dir / "scene_frame.json";
   SceneFrame frame = ReadSceneFrame(frame_file);
   std::vector<Eigen::Vector3d> points;
   for (const SparsePoint& p : d.points) points.push_back(p.xyz);
   frame.roi = RegionOfInterest(points, scene, frame.ground_input.has_value() && scene.align_up);
-  d.roi = frame.roi;
-  const bool has_depth = std::any_of(d.views.begin(), d.views.end(), [](const View& v) { return !v.depth_path.empty(); });
-  if (d.roi.isEmpty() && has_depth) d.roi = RoiFromDepthMaps(d, scene.roi_percentile, scene.roi_margin);
+  Eigen::AlignedBox3d roi = frame.roi;
+  if (roi.isEmpty() && maps_complete) roi = RoiFromDepthMaps(d, scene.roi_percentile, scene.roi_margin);
   WriteSceneFrame(frame, frame_file);
-  WriteSemrecDataset(d, dataset_dir);  // dataset.json last: what the later stages read
-  if (d.roi.isEmpty()) {
+  WriteSemrecDatasetRoi(dataset_dir, roi);
+  if (roi.isEmpty()) {
     SEMREC_LOG_INFO("region of interest: none yet (no sparse points); the depth maps will give it");
   } else {
     SEMREC_LOG_INFO("only the region of interest changed: ({:.2f}, {:.2f}, {:.2f}) .. ({:.2f}, {:.2f}, {:.2f}); "
-                    "poses and maps are kept", d.roi.min().x(), d.roi.min().y(), d.roi.min().z(), d.roi.max().x(),
-                    d.roi.max().y(), d.roi.max().z());
+                    "poses and maps are kept", roi.min().x(), roi.min().y(), roi.min().z(), roi.max().x(),
+                    roi.max().y(), roi.max().z());
   }
+}
+
+// The dataset as the stereo sees it: with scene_frame.json's region (from
+// --roi or the sparse points; none without points), not the one the depth
+// stage derives from its own maps, so that whether the maps depend on the
+// region does not change with the order of runs.
+Dataset StereoInput(const fs::path& dataset_dir) {
+  Dataset d = ReadSemrecDataset(dataset_dir);
+  d.roi = ReadSceneFrame(dataset_dir / "scene_frame.json").roi;
+  return d;
 }
 
 json StereoSignature(const PlaneSweepOptions& s) {
@@ -293,9 +302,22 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     // --roi and its percentiles only bound the grid (and the depth range of
     // views with few points, which the depth stage's signature then holds).
     CheckCancel(o.cancel_flag, "dataset");
+    // Recorded as pending first: a run that stops before the end leaves a
+    // signature that no options give, so the next one updates the region again.
+    json pending = dataset_sig;
+    for (const char* key : kRegionKeys) pending["scene"][key] = "pending";
+    ws.MarkStageDone("dataset", pending, 0.0);
     ws.ForgetFrom("fusion");
+    std::error_code ec;
+    fs::remove(ws.model_dir() / "checkpoint.solver", ec);  // the solver's state on the old grid
     const auto start = std::chrono::steady_clock::now();
-    UpdateRegion(ws.dataset_dir(), o.scene);
+    const bool depth_done = ws.Stages().contains("depth");
+    // Maps an interrupted stereo run left were made with the old region
+    // where a view's depth range came from it: they go.
+    if (!depth_done && DepthRangesUseRoi(StereoInput(ws.dataset_dir()), o.stereo))
+      for (MapKind kind : {MapKind::kDepth, MapKind::kConfidence})
+        fs::remove_all(ws.dataset_dir() / std::string(MapFolderName(kind)), ec);
+    UpdateRegion(ws.dataset_dir(), o.scene, depth_done);
     seconds["poses"] = "cached";
     seconds["dataset"] = Since(start);
     ws.MarkStageDone("dataset", dataset_sig, seconds["dataset"].get<double>());
@@ -314,11 +336,10 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
   }
 
   // The depth maps depend on the region only where a view's depth range
-  // comes from it; the stage then records the region it used.
+  // comes from it; the signature then holds the region.
+  Dataset stereo_input = StereoInput(ws.dataset_dir());
   json depth_sig = StereoSignature(o.stereo);
-  if (const json stages = ws.Stages(); stages.contains("depth") && stages["depth"].contains("signature") &&
-                                       stages["depth"]["signature"].contains("roi"))
-    depth_sig["roi"] = RoiJson(ReadSemrecDataset(ws.dataset_dir()).roi);
+  if (DepthRangesUseRoi(stereo_input, o.stereo)) depth_sig["roi"] = RoiJson(stereo_input.roi);
   if (ws.StageDone("depth", depth_sig)) {
     seconds["depth"] = "cached";
   } else {
@@ -328,18 +349,16 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     PlaneSweepOptions stereo = o.stereo;
     stereo.overwrite = stereo.overwrite || changed;
     const auto start = std::chrono::steady_clock::now();
-    const Dataset posed = ReadSemrecDataset(ws.dataset_dir());
-    depth_sig.erase("roi");
-    if (DepthRangesUseRoi(posed, o.stereo)) depth_sig["roi"] = RoiJson(posed.roi);
     // ComputeDepthMaps reports its own progress; the callback only relays Ctrl-C.
-    const DepthMapsSummary s = ComputeDepthMaps(posed, ws.dataset_dir(), stereo,
+    const DepthMapsSummary s = ComputeDepthMaps(stereo_input, ws.dataset_dir(), stereo,
                                                 [&](int, int) { return !(o.cancel_flag && o.cancel_flag->load()); });
     SEMREC_LOG_INFO("depth maps: {} computed, {} kept, {} views without neighbours, {:.1f}% pixels with depth",
                     s.computed, s.skipped, s.without_neighbors,
                     s.total_px > 0 ? 100.0 * static_cast<double>(s.valid_px) / static_cast<double>(s.total_px) : 0.0);
     Dataset with_depth = ReadSemrecDataset(ws.dataset_dir());
-    if (with_depth.roi.isEmpty()) {
-      // No sparse points (given calibrations): the depth maps bound the scene.
+    if (stereo_input.roi.isEmpty()) {
+      // No sparse points (given calibrations): the depth maps bound the scene
+      // (these maps: a region from earlier maps is replaced).
       with_depth.roi = RoiFromDepthMaps(with_depth, o.scene.roi_percentile, o.scene.roi_margin);
       if (with_depth.roi.isEmpty())
         throw ValueError(fmt::format("no view of {} got a depth map; nothing bounds the scene (give --roi)",
@@ -347,7 +366,7 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
       SEMREC_LOG_INFO("region of interest from the depth maps: ({:.2f}, {:.2f}, {:.2f}) .. ({:.2f}, {:.2f}, {:.2f})",
                       with_depth.roi.min().x(), with_depth.roi.min().y(), with_depth.roi.min().z(),
                       with_depth.roi.max().x(), with_depth.roi.max().y(), with_depth.roi.max().z());
-      WriteSemrecDataset(with_depth, ws.dataset_dir());
+      WriteSemrecDatasetRoi(ws.dataset_dir(), with_depth.roi);
     }
     seconds["depth"] = Since(start);
     ws.MarkStageDone("depth", depth_sig, seconds["depth"].get<double>());

@@ -16,6 +16,11 @@ using nlohmann::json;
 namespace semrec {
 namespace {
 
+json RoiJson(const Eigen::AlignedBox3d& roi) {
+  if (roi.isEmpty()) return nullptr;
+  return {{"min", {roi.min().x(), roi.min().y(), roi.min().z()}}, {"max", {roi.max().x(), roi.max().y(), roi.max().z()}}};
+}
+
 constexpr MapKind kKinds[] = {MapKind::kDepth, MapKind::kConfidence, MapKind::kScores, MapKind::kLabels};
 
 fs::path& MapPathOf(View& v, MapKind kind) {
@@ -156,12 +161,7 @@ void WriteSemrecDataset(const Dataset& d, const fs::path& dir) {
   j["maps"] = json::object();
   for (MapKind kind : kKinds) j["maps"][std::string(MapFolderName(kind))] = std::string(MapFolderName(kind));
   j["labels"] = d.labels.ToJson();
-  if (d.roi.isEmpty()) {
-    j["roi"] = nullptr;
-  } else {
-    j["roi"] = {{"min", {d.roi.min().x(), d.roi.min().y(), d.roi.min().z()}},
-                {"max", {d.roi.max().x(), d.roi.max().y(), d.roi.max().z()}}};
-  }
+  j["roi"] = RoiJson(d.roi);
   j["up"] = d.up ? json{d.up->x(), d.up->y(), d.up->z()} : json(nullptr);
   j["scale_m_per_unit"] = d.scale_m_per_unit;
   j["scale_known"] = d.scale_known;
@@ -169,6 +169,16 @@ void WriteSemrecDataset(const Dataset& d, const fs::path& dir) {
   j["source_format"] = d.source_format;
   WriteColmapModel(d, dir / "sparse", ColmapModelFormat::kText);
   WriteTextFileAtomically(dir / kSemrecDatasetFile, j.dump(2) + "\n");
+}
+
+void WriteSemrecDatasetRoi(const fs::path& dir, const Eigen::AlignedBox3d& roi) {
+  const fs::path file = dir / kSemrecDatasetFile;
+  const std::string text = ReadFileToString(file);
+  CheckJsonDepth(text, file);
+  json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) throw FormatError(file, "not a JSON object");
+  j["roi"] = RoiJson(roi);
+  WriteTextFileAtomically(file, j.dump(2) + "\n");
 }
 
 }  // namespace semrec

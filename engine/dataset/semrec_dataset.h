@@ -46,4 +46,9 @@ Dataset ReadSemrecDataset(const std::filesystem::path& dir);
 // lies inside it, absolute otherwise; "images" when the dataset has none).
 void WriteSemrecDataset(const Dataset& dataset, const std::filesystem::path& dir);
 
+// Sets the `roi` of `dir`/dataset.json (null when empty) and leaves every
+// other key, and sparse/, as written (atomically). Throws IoError /
+// FormatError naming the file when it is missing or not a JSON object.
+void WriteSemrecDatasetRoi(const std::filesystem::path& dir, const Eigen::AlignedBox3d& roi);
+
 }  // namespace semrec

@@ -348,7 +348,11 @@ SceneFrame ReadSceneFrame(const std::filesystem::path& path) {
   f.scale_m_per_unit = j.Number("scale_m_per_unit");
   if (!(f.scale_m_per_unit > 0))
     throw FormatError(path, fmt::format("scale_m_per_unit = {} must be > 0", f.scale_m_per_unit));
-  f.scale_known = j.Get("scale_known", &nlohmann::json::is_boolean, "true or false").get<bool>();
+  // Files written before scale_known existed (21 Dec 2026): the rule
+  // semrec datasets of that time follow too (a scale other than 1 is known).
+  f.scale_known = j.Find("scale_known")
+                      ? j.Get("scale_known", &nlohmann::json::is_boolean, "true or false").get<bool>()
+                      : f.scale_m_per_unit != 1.0;
   return f;
 }
 

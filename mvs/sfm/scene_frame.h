@@ -101,7 +101,8 @@ Rigid3d ReadAlignedFromInput(const std::filesystem::path& path);
 
 // The whole frame back from a scene_frame.json (the reader of ToJson's
 // format, docs/formats.md); throws IoError / FormatError naming the file and
-// the key that is missing or malformed.
+// the key that is missing or malformed. Files without `scale_known` (written
+// before it existed) read it as scale_m_per_unit ≠ 1, the rule of that time.
 SceneFrame ReadSceneFrame(const std::filesystem::path& path);
 
 // Writes frame.ToJson() to `path` atomically (temp file, then rename).

@@ -92,8 +92,11 @@ __attribute__((target("avx2"))) inline void Taps(const float* p, __m256i i, __m2
   *right = o;
 }
 
-// Eight pixels at a time; the same operations as WarpRowScalar, lane by lane
-// (no FMA: the target enables AVX2 only, and the scalar build has none either).
+// Eight pixels at a time; the same operations as WarpRowScalar, lane by lane.
+// Neither path may fuse a multiply and an add: the file is compiled with
+// -ffp-contract=off (mvs/stereo/sources.cmake), which also holds under
+// -march=native, where GCC would otherwise contract the scalar path and its
+// vector intrinsics (plain vector arithmetic) alike.
 __attribute__((target("avx2"))) void WarpRowAvx2(const RowSetup& s, int cols, float* out) {
   const __m256 h0 = _mm256_set1_ps(s.h0), h3 = _mm256_set1_ps(s.h3), h6 = _mm256_set1_ps(s.h6);
   const __m256 hu = _mm256_set1_ps(s.hu), hv = _mm256_set1_ps(s.hv), hw = _mm256_set1_ps(s.hw);
@@ -153,8 +156,10 @@ void WarpBilinear(const cv::Mat& src, const double m[9], int rows, int cols, cv:
                                  src.type(), src.cols, src.rows));
   if (rows < 0 || cols < 0)
     throw ValueError(fmt::format("WarpBilinear: output size {}x{} is negative", cols, rows));
-  // The gather indices are 32-bit.
-  if (static_cast<double>(src.rows) * static_cast<double>(src.step1()) > 2147483647.0)
+  // The gather indices are 32-bit, and cols - 1 and rows - 1 must be exact
+  // in float (the clamp limits): beyond 2^24 they round up, past the image.
+  if (static_cast<double>(src.rows) * static_cast<double>(src.step1()) > 2147483647.0 || src.cols > (1 << 24) ||
+      src.rows > (1 << 24))
     throw ValueError(fmt::format("WarpBilinear: source of {}x{} is too large", src.cols, src.rows));
   const bool avx2 = (path == WarpPath::kAvx2 || (path == WarpPath::kAuto && WarpAvx2Available())) &&
                     src.cols >= 2;  // see Taps

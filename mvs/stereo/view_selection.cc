@@ -190,7 +190,7 @@ ViewDepthRange ComputeViewDepthRange(const Dataset& d, int view, const PlaneSwee
         hmin = std::min(hmin, h);
       }
       r.min_height = hmin;
-      r.used_roi = true;
+      r.used_roi = r.used_roi || o.sweep_ground;  // the heights only matter to the ground sweep
     }
     if (hmax > 0) {
       // Planes through the camera centre are degenerate: keep them away.

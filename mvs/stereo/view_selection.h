@@ -48,7 +48,7 @@ struct ViewDepthRange {
   double min_height = 0.0;
   double max_height = 0.0;
   std::string source;  // "options", "sparse" or "roi": where the depth range came from
-  bool used_roi = false;  // the depth range or the ground heights came from the ROI's corners
+  bool used_roi = false;  // the depth range, or the heights of a ground sweep, came from the ROI's corners
 };
 
 // Depth range of a view: the options' manual range, else the depth

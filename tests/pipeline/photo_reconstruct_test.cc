@@ -229,11 +229,13 @@ TEST(PhotoReconstruct, FillStageRunsBeforeTheFusionAndOffFusesAgain) {
 }
 
 // A new region of interest only moves the grid: depth, scores and fill are
-// kept and the fusion runs again, unless a view's depth range came from the
-// region (then its maps depend on it and the stereo runs again too).
+// kept and the fusion runs again, unless a view's depth range (or a ground
+// sweep's heights) came from the region: then its maps depend on it and the
+// stereo runs again too.
 TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
   testing::ScratchDir dir;
   PhotoReconstructOptions o = PlaneViewsOptions(dir.path());
+  o.stereo.sweep_ground = false;  // with a manual depth range nothing of the stereo reads the region
   const fs::path dataset_dir = dir / "ws" / "dataset";
   const PhotoReconstructResult first = ReconstructPhotos(o);
   ASSERT_TRUE(first.stage_seconds["depth"].is_number()) << first.stage_seconds.dump();
@@ -254,6 +256,31 @@ TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
   EXPECT_EQ(grid["dims"], nlohmann::json({4, 4, 4})) << moved.summary.dump();
   EXPECT_EQ(ReconstructPhotos(o).stage_seconds["fusion"], "cached");
 
+  // An update that fails half-way is recorded as pending, so a rerun even
+  // with the earlier options updates the region again.
+  {
+    const fs::path frame = dataset_dir / "scene_frame.json";
+    const std::string good = ReadFileToString(frame);
+    WriteTextFileAtomically(frame, "{");
+    PhotoReconstructOptions other = o;
+    other.scene.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-2, -2, 4), Eigen::Vector3d(2, 2, 6));
+    EXPECT_THROW(ReconstructPhotos(other), FormatError);
+    const nlohmann::json sig = PhotoWorkspace::Open(o.workspace).Stages()["dataset"]["signature"];
+    EXPECT_EQ(sig["scene"]["roi"], "pending") << sig.dump();
+    WriteTextFileAtomically(frame, good);
+  }
+  // A run that stopped in the middle of an update (its record says pending,
+  // the files hold something else) updates the region again.
+  {
+    PhotoWorkspace ws = PhotoWorkspace::Open(o.workspace);
+    nlohmann::json sig = ws.Stages()["dataset"]["signature"];
+    for (const char* key : {"roi", "roi_percentile", "roi_margin"}) sig["scene"][key] = "pending";
+    ws.MarkStageDone("dataset", sig, 0.0);
+    WriteSemrecDatasetRoi(dataset_dir, Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 3), Eigen::Vector3d(3, 3, 7)));
+  }
+  EXPECT_TRUE(ReconstructPhotos(o).stage_seconds["fusion"].is_number());
+  EXPECT_TRUE(ReadSemrecDataset(dataset_dir).roi.isApprox(small));
+
   o.scene.roi = Eigen::AlignedBox3d();  // back to the estimate: no points, so the depth maps' region again
   const PhotoReconstructResult back = ReconstructPhotos(o);
   EXPECT_EQ(back.stage_seconds["depth"], "cached") << back.stage_seconds.dump();
@@ -261,8 +288,19 @@ TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
   EXPECT_LT((again.min() - from_maps.min()).norm(), 1e-9);
   EXPECT_LT((again.max() - from_maps.max()).norm(), 1e-9);
 
-  // Without a manual depth range the views (no sparse points) sweep the
-  // region's depths: their maps then follow the region.
+  // With the ground sweep on, a region given now bounds the sweep's heights
+  // (the views see no sparse points), as it would in a fresh workspace.
+  o.stereo.sweep_ground = true;
+  ASSERT_TRUE(ReconstructPhotos(o).stage_seconds["depth"].is_number());  // other stereo options
+  // No region yet when the stereo ran (the one from its maps does not count).
+  EXPECT_FALSE(PhotoWorkspace::Open(o.workspace).Stages()["depth"]["signature"].contains("roi"));
+  o.scene.roi = small;
+  const PhotoReconstructResult heights = ReconstructPhotos(o);
+  EXPECT_TRUE(heights.stage_seconds["depth"].is_number()) << heights.stage_seconds.dump();
+  EXPECT_TRUE(PhotoWorkspace::Open(o.workspace).Stages()["depth"]["signature"].contains("roi"));
+  EXPECT_EQ(ReconstructPhotos(o).stage_seconds["depth"], "cached");
+
+  // Without a manual depth range the views sweep the region's depths.
   testing::ScratchDir dir2;
   PhotoReconstructOptions r = PlaneViewsOptions(dir2.path());
   r.stereo.min_depth_m = r.stereo.max_depth_m = 0;

@@ -109,6 +109,38 @@ TEST(SemrecDatasetTest, RoundTripWithMaps) {
   }
 }
 
+// Only the region changes; every other key, the sparse model and the maps stay.
+TEST(SemrecDatasetTest, RoiAloneIsRewritten) {
+  ScratchDir dir;
+  Dataset d = Small();
+  d.roi = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -2, -3), Eigen::Vector3d(1, 2, 3.5));
+  d.source = "/somewhere/else";
+  d.source_format = "colmap-bin";
+  d.scale_known = true;
+  WriteSemrecDataset(d, dir.path());
+  WriteBytes(SemrecMapPath(dir.path(), MapKind::kDepth, d.views[0].name), "");
+  const std::string sparse_before = ReadFileToString(dir / "sparse" / "images.txt");
+  nlohmann::json before = nlohmann::json::parse(ReadFileToString(dir / "dataset.json"));
+  const Eigen::AlignedBox3d roi(Eigen::Vector3d(-4, -5, -6), Eigen::Vector3d(0.125, 7, 8));
+  WriteSemrecDatasetRoi(dir.path(), roi);
+  const Dataset r = ReadSemrecDataset(dir.path());
+  EXPECT_EQ(r.roi.min(), roi.min());
+  EXPECT_EQ(r.roi.max(), roi.max());
+  EXPECT_EQ(r.views[0].depth_path, dir / "depth/sub/img1.exr");
+  nlohmann::json after = nlohmann::json::parse(ReadFileToString(dir / "dataset.json"));
+  before.erase("roi");
+  after.erase("roi");
+  EXPECT_EQ(after, before);  // "source" and "source_format" included
+  EXPECT_EQ(ReadFileToString(dir / "sparse" / "images.txt"), sparse_before);
+  WriteSemrecDatasetRoi(dir.path(), Eigen::AlignedBox3d());
+  EXPECT_TRUE(ReadSemrecDataset(dir.path()).roi.isEmpty());
+  // A folder without dataset.json, and one whose dataset.json is not an object.
+  EXPECT_NE(Message<IoError>([&] { WriteSemrecDatasetRoi(dir / "none", roi); }).find("none"), std::string::npos);
+  WriteBytes(dir / "bad" / "dataset.json", "[1, 2]");
+  EXPECT_NE(Message<FormatError>([&] { WriteSemrecDatasetRoi(dir / "bad", roi); }).find("not a JSON object"),
+            std::string::npos);
+}
+
 TEST(SemrecDatasetTest, BadJsonNamesFileAndKey) {
   ScratchDir dir;
   WriteSemrecDataset(Small(), dir.path());

@@ -247,6 +247,15 @@ TEST(SceneFrame, BadWholeFramesNameTheKey) {
   expect_error([](nlohmann::json& j) { j["scale_m_per_unit"] = 0; }, "scale_m_per_unit = 0 must be > 0");
   expect_error([](nlohmann::json& j) { j["scale_known"] = "yes"; }, "scale_known must be true or false");
   expect_error([](nlohmann::json& j) { j["aligned_from_input"]["qvec"] = {2, 0, 0, 0}; }, "norm 2");
+
+  // Files from before scale_known: a scale other than 1 is known, 1 is not.
+  for (const double scale : {1.0, 0.25}) {
+    nlohmann::json j = f.ToJson();
+    j.erase("scale_known");
+    j["scale_m_per_unit"] = scale;
+    WriteTextFileAtomically(dir / "old.json", j.dump());
+    EXPECT_EQ(ReadSceneFrame(dir / "old.json").scale_known, scale != 1.0) << scale;
+  }
 }
 
 TEST(SceneFrame, BadSceneFrameFilesNameTheFileAndTheKey) {

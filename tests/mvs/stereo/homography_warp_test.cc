@@ -10,6 +10,9 @@
 #include <cstring>
 #include <random>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "engine/core/errors.h"
@@ -69,7 +72,8 @@ TEST(HomographyWarp, MatchesDirectFormula) {
       for (int x = 0; x < dst.cols; ++x) {
         double u, v;
         Project(m, x, y, &u, &v);
-        // Float sample points: about 1e-5 px, so 1e-5 in value for a gradient ≤ 1.
+        // Float sample points: about 1e-5 px, so about 1e-5 in value for a
+        // gradient ≤ 1; 1e-4 leaves room, far below a wrong tap or weight (≈ 0.1).
         ASSERT_NEAR(dst.at<float>(y, x), DirectSample(src, u, v), 1e-4) << x << "," << y;
       }
   }
@@ -136,6 +140,16 @@ TEST(HomographyWarp, Avx2PathIsBitIdenticalToScalar) {
     WarpBilinear(src, m.data(), 45, 70, &b, WarpPath::kAvx2);
     ASSERT_EQ(std::memcmp(a.data, b.data, a.total() * sizeof(float)), 0);
   }
+  // One-row and two-column sources (the smallest the vector path takes).
+  for (const cv::Size size : {cv::Size(50, 1), cv::Size(2, 40)}) {
+    const cv::Mat thin = RandomImage(size.height, size.width, 10);
+    for (const auto& m : hs) {
+      cv::Mat a, b;
+      WarpBilinear(thin, m.data(), 9, 21, &a, WarpPath::kScalar);
+      WarpBilinear(thin, m.data(), 9, 21, &b, WarpPath::kAvx2);
+      ASSERT_EQ(std::memcmp(a.data, b.data, a.total() * sizeof(float)), 0) << size;
+    }
+  }
   // A source that is a view into a larger image (row stride ≠ width).
   const cv::Mat big = RandomImage(80, 100, 8), view = big(cv::Rect(10, 5, 61, 50));
   cv::Mat a, b;
@@ -145,6 +159,37 @@ TEST(HomographyWarp, Avx2PathIsBitIdenticalToScalar) {
   double u, v;
   Project(hs[0], 20, 10, &u, &v);
   EXPECT_NEAR(a.at<float>(10, 20), DirectSample(view.clone(), u, v), 1e-4);
+}
+
+// The last float of the source ends right before a page that cannot be
+// read: a tap or pair load one float past the image would crash the test
+// (ASan does not see gathers).
+TEST(HomographyWarp, NoLoadReachesPastTheSource) {
+  const long page = ::sysconf(_SC_PAGESIZE);
+  ASSERT_GT(page, 0);
+  void* mem = ::mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(mem, MAP_FAILED);
+  ASSERT_EQ(::mprotect(static_cast<char*>(mem) + page, page, PROT_NONE), 0);
+  for (const cv::Size size : {cv::Size(37, 23), cv::Size(2, 30), cv::Size(40, 1), cv::Size(8, 8)}) {
+    const size_t floats = static_cast<size_t>(size.area());
+    ASSERT_LE(floats * sizeof(float), static_cast<size_t>(page));
+    float* data = reinterpret_cast<float*>(static_cast<char*>(mem) + page) - floats;
+    cv::Mat src(size, CV_32F, data);
+    RandomImage(size.height, size.width, 9).copyTo(src);
+    // Maps that sample the last row and column and beyond them; the bottom
+    // right output pixel lands past the corner, so it is the corner's value.
+    const std::vector<std::array<double, 9>> maps = {
+        {1, 0, size.width - 1.0, 0, 1, size.height - 1.0, 0, 0, 1},
+        {3, 0, 0, 0, 3, 0, 0, 0, 1},
+        {1, 0, size.width - 28.5, 0, 1, size.height - 18.5, 0, 0, 1}};
+    for (const auto& m : maps)
+      for (const WarpPath path : {WarpPath::kScalar, WarpPath::kAuto}) {
+        cv::Mat dst;
+        WarpBilinear(src, m.data(), 19, 29, &dst, path);
+        EXPECT_EQ(dst.at<float>(18, 28), src.at<float>(size.height - 1, size.width - 1)) << size;
+      }
+  }
+  ::munmap(mem, 2 * page);
 }
 
 TEST(HomographyWarp, RejectsBadSources) {

@@ -131,6 +131,9 @@ TEST(DepthRangesUseRoi, OnlyWhenAViewFallsBackToTheRegion) {
   EXPECT_TRUE(ComputeViewDepthRange(d, 0, o).used_roi);
   EXPECT_EQ(ComputeViewDepthRange(d, 0, o).source, "sparse");  // the range itself does not
   EXPECT_TRUE(DepthRangesUseRoi(d, o));
+  PlaneSweepOptions fronto = o;  // no ground sweep: the heights do not matter
+  fronto.sweep_ground = false;
+  EXPECT_FALSE(DepthRangesUseRoi(d, fronto));
   d.up.reset();
   Dataset few = d;
   few.points.resize(static_cast<size_t>(o.min_sparse_points) - 1);  // both views fall back
