@@ -261,6 +261,12 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
       o.scores.half_float = sig.value("half_float", o.scores.half_float);
     }
   }
+  // The scores stage records its sources, and a later `semrec reconstruct WS`
+  // from another folder reuses them: keep them absolute (sources recorded
+  // relative by earlier versions are taken from the current folder, as they were).
+  for (fs::path* p : {&o.scores.model, &o.scores.model_dir, &o.scores.from_labels, &o.scores.from_scores,
+                      &o.scores.label_map})
+    if (!p->empty() && p->is_relative()) *p = fs::absolute(*p).lexically_normal();
   std::string why;
   if (!o.Check(&why)) throw ValueError(why);
   fs::path images = o.images;

@@ -314,6 +314,29 @@ TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
   EXPECT_EQ(ReconstructPhotos(r).stage_seconds["depth"], "cached");
 }
 
+// `semrec reconstruct WS` reuses the scores' sources it was made with; given
+// relative to another folder they must still be found from anywhere.
+TEST(PhotoReconstruct, RelativeScoreSourcesAreFoundFromAnotherFolder) {
+  testing::ScratchDir dir;
+  PhotoReconstructOptions o = PlaneViewsOptions(dir.path());
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path());
+  o.scores.from_labels = "labels";
+  const PhotoReconstructResult first = ReconstructPhotos(o);
+  EXPECT_TRUE(first.stage_seconds["scores"].is_number()) << first.stage_seconds.dump();
+  fs::create_directories(dir / "elsewhere");
+  fs::current_path(dir / "elsewhere");
+  PhotoReconstructOptions again = o;
+  again.scores = ScoreOptions{};  // continuing without naming the scores
+  again.stereo.num_planes = 24;   // the stereo runs again, and with it the scores stage
+  PhotoReconstructResult second;
+  EXPECT_NO_THROW(second = ReconstructPhotos(again));
+  fs::current_path(cwd);
+  EXPECT_TRUE(second.stage_seconds["fusion"].is_number()) << second.stage_seconds.dump();
+  const nlohmann::json sig = PhotoWorkspace::Open(o.workspace).Stages()["scores"]["signature"];
+  EXPECT_EQ(fs::path(sig["from_labels"].get<std::string>()), (dir / "labels").lexically_normal()) << sig.dump();
+}
+
 TEST(PhotoReconstruct, SemanticFusionWithoutScoresIsAnOptionError) {
   PhotoReconstructOptions o;
   o.images = "photos";
