@@ -44,6 +44,10 @@ json PosesSignature(const PhotoReconstructOptions& o, const PhotoWorkspace& ws) 
           {"exact_matcher", c.reproducible ? c.exact_matcher.ToJson() : json(nullptr)}};
 }
 
+json RoiJson(const Eigen::AlignedBox3d& roi) {
+  return roi.isEmpty() ? json(nullptr) : json{Vec(roi.min()), Vec(roi.max())};
+}
+
 json SceneSignature(const SceneFrameOptions& s) {
   return {{"up", s.up ? Vec(*s.up) : json(nullptr)},
           {"align_up", s.align_up},
@@ -51,15 +55,11 @@ json SceneSignature(const SceneFrameOptions& s) {
           {"ground_inlier_share", s.ground_inlier_share},
           {"min_ground_support", s.min_ground_support},
           {"ransac_iterations", s.ransac_iterations},
-          {"roi", s.roi.isEmpty() ? json(nullptr) : json{Vec(s.roi.min()), Vec(s.roi.max())}},
+          {"roi", RoiJson(s.roi)},
           {"roi_percentile", s.roi_percentile},
           {"roi_margin", s.roi_margin},
           {"scale_m_per_unit", s.scale_m_per_unit},
           {"camera_height_m", s.camera_height_m}};
-}
-
-json RoiJson(const Eigen::AlignedBox3d& roi) {
-  return roi.isEmpty() ? json(nullptr) : json{Vec(roi.min()), Vec(roi.max())};
 }
 
 // The options of SceneSignature that only move the region of interest.
@@ -264,8 +264,7 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
   // The scores stage records its sources, and a later `semrec reconstruct WS`
   // from another folder reuses them: keep them absolute (sources recorded
   // relative by earlier versions are taken from the current folder, as they were).
-  for (fs::path* p : {&o.scores.model, &o.scores.model_dir, &o.scores.from_labels, &o.scores.from_scores,
-                      &o.scores.label_map})
+  for (fs::path* p : {&o.scores.model, &o.scores.from_labels, &o.scores.from_scores, &o.scores.label_map})
     if (!p->empty() && p->is_relative()) *p = fs::absolute(*p).lexically_normal();
   std::string why;
   if (!o.Check(&why)) throw ValueError(why);
@@ -299,9 +298,11 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
   const json stages_before = ws.Stages();
   const json stored_dataset_sig =
       stages_before.contains("dataset") ? stages_before["dataset"].value("signature", json()) : json();
+  // Only the region's options differ (StageDone below would log the
+  // difference as a full rerun, so the exact match is checked here first).
   const bool region_only = IsSemrecDataset(ws.dataset_dir()) && stages_before.contains("dataset") &&
-                           SameBesidesRegion(stored_dataset_sig, dataset_sig) &&
-                           stored_dataset_sig.dump() != json::parse(dataset_sig.dump()).dump();
+                           stored_dataset_sig.dump() != json::parse(dataset_sig.dump()).dump() &&
+                           SameBesidesRegion(stored_dataset_sig, dataset_sig);
   if (!region_only && ws.StageDone("dataset", dataset_sig) && IsSemrecDataset(ws.dataset_dir())) {
     seconds["poses"] = seconds["dataset"] = "cached";
   } else if (region_only) {
@@ -319,7 +320,8 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     const auto start = std::chrono::steady_clock::now();
     const bool depth_done = ws.Stages().contains("depth");
     // Maps an interrupted stereo run left were made with the old region
-    // where a view's depth range came from it: they go.
+    // where a view's depth range came from it: they go (before the new
+    // region is recorded, so that no run can keep them).
     if (!depth_done && DepthRangesUseRoi(StereoInput(ws.dataset_dir()), o.stereo))
       for (MapKind kind : {MapKind::kDepth, MapKind::kConfidence})
         fs::remove_all(ws.dataset_dir() / std::string(MapFolderName(kind)), ec);
