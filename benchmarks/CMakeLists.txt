@@ -17,7 +17,7 @@ if(Open3D_FOUND)
 endif()
 
 add_executable(stereo_bench stereo_bench.cc)
-target_link_libraries(stereo_bench PRIVATE semrec::mvs semrec::engine benchmark::benchmark TBB::tbb)
+target_link_libraries(stereo_bench PRIVATE semrec::mvs semrec::engine semrec_opencv benchmark::benchmark TBB::tbb)
 semrec_project_warnings(stereo_bench)
 
 add_executable(volume_io_bench volume_io_bench.cc)

@@ -8,6 +8,7 @@
 //
 //   SEMREC_SHARED_DATA=/work/shared/data build/bin/stereo_bench
 //   build/bin/stereo_bench --benchmark_filter=Fronto   # fronto-parallel only
+//   build/bin/stereo_bench --benchmark_filter=Warp     # the per-plane warp alone
 //
 // Arguments: planes per direction, TBB threads (0 = all), window_px.
 // Counters: px_planes_per_s (reference pixels x planes x directions per
@@ -19,6 +20,8 @@
 #include <optional>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <tbb/global_control.h>
 #include <time.h>
 #include <unistd.h>
@@ -26,6 +29,7 @@
 #include "engine/core/log.h"
 #include "engine/dataset/load_dataset.h"
 #include "engine/synth/synth.h"
+#include "mvs/stereo/homography_warp.h"
 #include "mvs/stereo/plane_sweep.h"
 #include "mvs/stereo/stereo_io.h"
 #include "mvs/stereo/view_selection.h"
@@ -116,6 +120,40 @@ void RunSweep(benchmark::State& state, bool fronto, bool ground) {
 
 void BM_Fronto(benchmark::State& state) { RunSweep(state, true, false); }
 void BM_FrontoAndGround(benchmark::State& state) { RunSweep(state, true, true); }
+
+// The per-plane warp alone, one thread: a neighbour image of the frame
+// warped into one strip of the sweep (the image's width x 74 rows: 64 rows
+// and a 5-row halo on each side for the 11-pixel window) through a mildly
+// perspective map. Arg 0: cv::warpPerspective (INTER_LINEAR, inverse map,
+// replicated border: what the sweep called before 24 Dec), 1: WarpBilinear's
+// scalar path, 2: its AVX2 path (skipped on CPUs without AVX2).
+void BM_Warp(benchmark::State& state) {
+  const Frame& f = BenchFrame();
+  const FloatImage& img = f.neighbors.front().grey;
+  const cv::Mat src(img.height, img.width, CV_32F, const_cast<float*>(img.data.data()));
+  const int rows = 74, cols = img.width;
+  const double m[9] = {0.98, 0.02, 5, -0.01, 0.99, 3, 1e-5, 2e-5, 1};
+  const int path = static_cast<int>(state.range(0));
+  if (path == 2 && !stereo_detail::WarpAvx2Available()) {
+    state.SkipWithError("this CPU has no AVX2");
+    return;
+  }
+  const cv::Mat map(3, 3, CV_64F, const_cast<double*>(m));
+  cv::Mat dst;
+  cv::setNumThreads(1);  // per strip, as in the sweep (whose tasks run in parallel)
+  for (auto _ : state) {
+    if (path == 0)
+      cv::warpPerspective(src, dst, map, cv::Size(cols, rows), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                          cv::BORDER_REPLICATE);
+    else
+      stereo_detail::WarpBilinear(src, m, rows, cols, &dst,
+                                  path == 1 ? stereo_detail::WarpPath::kScalar : stereo_detail::WarpPath::kAvx2);
+    benchmark::DoNotOptimize(dst.data);
+  }
+  state.counters["px_per_s"] = benchmark::Counter(double(rows) * cols, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(path == 0 ? "cv::warpPerspective" : (path == 1 ? "WarpBilinear scalar" : "WarpBilinear AVX2"));
+}
+BENCHMARK(BM_Warp)->ArgName("path")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_Fronto)->ArgNames({"planes", "threads", "window"})
     ->Args({128, 1, 11})->Args({128, 1, 7})->Args({128, 2, 11})
