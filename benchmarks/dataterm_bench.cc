@@ -6,12 +6,16 @@
 //
 // Counters: rays_per_s (pixels of all views per second), voxel_updates_per_s
 // (voxel-view pairs whose voxel projects into the view, per second: the work
-// of the inner loop), views_per_s. Open3D is not a dependency of semrec: when
-// CMake finds it (Debian's libopen3d-dev, optional, benchmarks only),
-// BM_Open3dTsdf integrates the same frames with Open3D's
-// ScalableTSDFVolume::Integrate (depth maps read from the same EXR files in the
-// timed loop, as semrec's terms read them) and reports semrec's speed-up over
-// it (semrec_tsdf_x, semrec_semantic_x: Open3D's time / semrec's, one run each).
+// of the inner loop), views_per_s. Each term runs twice: reading the views'
+// EXR files in the timed loop, as `semrec reconstruct` does, and on maps
+// decoded beforehand (the `_mem` variants, a ViewMapSource), which times the
+// accumulation alone. Open3D is not a dependency of semrec: when CMake finds
+// it (Debian's libopen3d-dev, optional, benchmarks only), BM_Open3dTsdf
+// integrates the same frames with Open3D's ScalableTSDFVolume::Integrate, its
+// depth maps read from the same EXR files in the timed loop, and
+// BM_Open3dTsdfInMemory on images made beforehand; each reports semrec's
+// speed-up over Open3D in the same setting (semrec_tsdf_x, semrec_semantic_x:
+// Open3D's time / semrec's, one run each).
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
@@ -63,6 +67,24 @@ const Dataset& DemoDataset() {
   return *dataset;
 }
 
+// Every view's maps, decoded once (depth, confidence, scores: what the
+// semantic term reads, a superset of the others').
+const std::vector<std::shared_ptr<const ViewMaps>>& DemoMaps() {
+  static const std::vector<std::shared_ptr<const ViewMaps>> maps = [] {
+    const Dataset& dataset = DemoDataset();
+    std::vector<std::shared_ptr<const ViewMaps>> out;
+    for (const View& view : dataset.views)
+      out.push_back(std::make_shared<const ViewMaps>(ReadViewMaps(view, DataTermOptions{})));
+    return out;
+  }();
+  return maps;
+}
+
+ViewMapSource InMemory() {
+  const auto& maps = DemoMaps();
+  return [&maps](int vi) { return maps[static_cast<size_t>(vi)]; };
+}
+
 GridSpec GridFor(const Dataset& dataset, double voxel_m) {
   const Eigen::AlignedBox3d& roi = dataset.roi;
   GridSpec spec;
@@ -105,12 +127,13 @@ void Report(benchmark::State& state, const Dataset& dataset, const GridSpec& spe
       benchmark::Counter(runs * VoxelUpdates(dataset, spec), benchmark::Counter::kIsRate);
 }
 
-void BM_Unaries(benchmark::State& state, DataTermKind kind) {
+void BM_Unaries(benchmark::State& state, DataTermKind kind, bool in_memory) {
   const Dataset& dataset = DemoDataset();
   const GridSpec spec = GridFor(dataset, state.range(0) / 100.0);
   DataTermOptions options;
   options.kind = kind;
-  for (auto _ : state) benchmark::DoNotOptimize(AccumulateUnaries(dataset, spec, options));
+  const ViewMapSource maps = in_memory ? InMemory() : ViewMapSource();
+  for (auto _ : state) benchmark::DoNotOptimize(AccumulateUnaries(dataset, spec, options, {}, maps));
   Report(state, dataset, spec);
 }
 
@@ -153,36 +176,55 @@ void BM_PrepareEvidence(benchmark::State& state) {
 }
 BENCHMARK(BM_PrepareEvidence)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_Tsdf(benchmark::State& state) {
+void BM_Tsdf(benchmark::State& state, bool in_memory) {
   const Dataset& dataset = DemoDataset();
   const GridSpec spec = GridFor(dataset, state.range(0) / 100.0);
   DataTermOptions options;
   options.kind = DataTermKind::kTsdf;
-  for (auto _ : state) benchmark::DoNotOptimize(IntegrateTsdf(dataset, spec, options));
+  const ViewMapSource maps = in_memory ? InMemory() : ViewMapSource();
+  for (auto _ : state) benchmark::DoNotOptimize(IntegrateTsdf(dataset, spec, options, {}, maps));
   Report(state, dataset, spec);
 }
 
 #ifdef SEMREC_HAVE_OPEN3D
+namespace o3d = open3d;
+
+// One view as Open3D's Integrate takes it: the depth as a float image (colour
+// grey and unused: the volume fuses no colour), intrinsics, world-to-camera.
+struct Open3dFrame {
+  o3d::geometry::RGBDImage rgbd;
+  o3d::camera::PinholeCameraIntrinsic intrinsic;
+  Eigen::Matrix4d extrinsic = Eigen::Matrix4d::Identity();
+};
+
+Open3dFrame Open3dFrameOf(const Dataset& dataset, const View& view, const FloatImage& depth) {
+  const Camera& cam = dataset.CameraOf(view);
+  Open3dFrame f;
+  f.rgbd.depth_.Prepare(cam.width, cam.height, 1, 4);
+  std::memcpy(f.rgbd.depth_.data_.data(), depth.data.data(), depth.data.size() * sizeof(float));
+  f.rgbd.color_.Prepare(cam.width, cam.height, 1, 4);
+  f.intrinsic = o3d::camera::PinholeCameraIntrinsic(cam.width, cam.height, cam.PinholeK());
+  f.extrinsic.topLeftCorner<3, 3>() = view.cam_from_world.RotationMatrix();
+  f.extrinsic.topRightCorner<3, 1>() = view.cam_from_world.translation;
+  return f;
+}
+
 // Open3D's scalable TSDF over all views: the same truncation (3 voxels) and
-// voxel size as semrec's TSDF term; colour off (semrec fuses no colour).
-void IntegrateWithOpen3d(const Dataset& dataset, double voxel_m) {
-  namespace o3d = open3d;
+// voxel size as semrec's TSDF term. `frames` empty: each view's depth EXR is
+// read and converted in the loop; else the frames made beforehand.
+void IntegrateWithOpen3d(const Dataset& dataset, double voxel_m, const std::vector<Open3dFrame>& frames) {
   DataTermOptions options;
   o3d::pipelines::integration::ScalableTSDFVolume volume(
       voxel_m, options.tsdf_truncation_voxels * voxel_m,
       o3d::pipelines::integration::TSDFVolumeColorType::NoColor);
-  for (const View& view : dataset.views) {
-    const Camera& cam = dataset.CameraOf(view);
-    const FloatImage depth = ReadDepthMap(view.depth_path);
-    o3d::geometry::RGBDImage rgbd;
-    rgbd.depth_.Prepare(cam.width, cam.height, 1, 4);
-    std::memcpy(rgbd.depth_.data_.data(), depth.data.data(), depth.data.size() * sizeof(float));
-    rgbd.color_.Prepare(cam.width, cam.height, 1, 4);  // grey, unused without colour
-    const o3d::camera::PinholeCameraIntrinsic intrinsic(cam.width, cam.height, cam.PinholeK());
-    Eigen::Matrix4d extrinsic = Eigen::Matrix4d::Identity();
-    extrinsic.topLeftCorner<3, 3>() = view.cam_from_world.RotationMatrix();
-    extrinsic.topRightCorner<3, 1>() = view.cam_from_world.translation;
-    volume.Integrate(rgbd, intrinsic, extrinsic);
+  for (size_t v = 0; v < dataset.views.size(); ++v) {
+    if (frames.empty()) {
+      const View& view = dataset.views[v];
+      const Open3dFrame f = Open3dFrameOf(dataset, view, ReadDepthMap(view.depth_path));
+      volume.Integrate(f.rgbd, f.intrinsic, f.extrinsic);
+    } else {
+      volume.Integrate(frames[v].rgbd, frames[v].intrinsic, frames[v].extrinsic);
+    }
   }
   benchmark::DoNotOptimize(volume.volume_units_.size());
 }
@@ -194,28 +236,42 @@ double SecondsOf(Fn&& fn) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void BM_Open3dTsdf(benchmark::State& state) {
+// Open3D, then semrec's TSDF and semantic terms, once each after the timed
+// loop, in the same setting: from the EXR files, or all from memory.
+void BM_Open3d(benchmark::State& state, bool in_memory) {
   const Dataset& dataset = DemoDataset();
   const double voxel_m = state.range(0) / 100.0;
   const GridSpec spec = GridFor(dataset, voxel_m);
-  for (auto _ : state) IntegrateWithOpen3d(dataset, voxel_m);
-  const double open3d_s = SecondsOf([&] { IntegrateWithOpen3d(dataset, voxel_m); });
+  std::vector<Open3dFrame> frames;
+  ViewMapSource maps;
+  if (in_memory) {
+    for (size_t v = 0; v < dataset.views.size(); ++v)
+      frames.push_back(Open3dFrameOf(dataset, dataset.views[v], DemoMaps()[v]->depth));
+    maps = InMemory();
+  }
+  for (auto _ : state) IntegrateWithOpen3d(dataset, voxel_m, frames);
+  const double open3d_s = SecondsOf([&] { IntegrateWithOpen3d(dataset, voxel_m, frames); });
   DataTermOptions tsdf;
   tsdf.kind = DataTermKind::kTsdf;
-  const double tsdf_s = SecondsOf([&] { benchmark::DoNotOptimize(IntegrateTsdf(dataset, spec, tsdf)); });
+  const double tsdf_s =
+      SecondsOf([&] { benchmark::DoNotOptimize(IntegrateTsdf(dataset, spec, tsdf, {}, maps)); });
   DataTermOptions semantic;
   const double semantic_s =
-      SecondsOf([&] { benchmark::DoNotOptimize(AccumulateUnaries(dataset, spec, semantic)); });
+      SecondsOf([&] { benchmark::DoNotOptimize(AccumulateUnaries(dataset, spec, semantic, {}, maps)); });
   state.counters["semrec_tsdf_x"] = open3d_s / tsdf_s;
   state.counters["semrec_semantic_x"] = open3d_s / semantic_s;
   ReportRays(state, dataset);  // semrec's voxel-view pairs are not Open3D's work
 }
-BENCHMARK(BM_Open3dTsdf)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Open3d, Tsdf, false)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Open3d, TsdfInMemory, true)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
 #endif
 
-BENCHMARK_CAPTURE(BM_Unaries, tvflux, DataTermKind::kTvFlux)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Unaries, semantic, DataTermKind::kSemantic)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Tsdf)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Unaries, tvflux, DataTermKind::kTvFlux, false)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Unaries, semantic, DataTermKind::kSemantic, false)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Tsdf, files, false)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Unaries, tvflux_mem, DataTermKind::kTvFlux, true)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Unaries, semantic_mem, DataTermKind::kSemantic, true)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Tsdf, mem, true)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace semrec

@@ -12,7 +12,8 @@
 namespace semrec {
 
 TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
-                         const DataTermOptions& options, const ViewProgress& progress) {
+                         const DataTermOptions& options, const ViewProgress& progress,
+                         const ViewMapSource& maps) {
   std::string why;
   if (!options.Check(&why)) throw ValueError(why);
   if (!spec.Check(&why)) throw ValueError(why);
@@ -39,7 +40,7 @@ TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
   out.stats = AccumulateInBatches<DepthView>(
       dataset, out.layout, bytes_per_pixel, options.evidence_budget_mib, progress,
       [&](int vi) {
-        ViewEvidence ev = PrepareViewEvidence(dataset, dataset.views[vi], depth_only);
+        ViewEvidence ev = EvidenceOf(dataset, vi, depth_only, maps);
         return DepthView{std::move(ev.depth), std::move(ev.weight), ev.stats};
       },
       [&](int b, bool first_batch, const std::vector<DepthView>& batch,

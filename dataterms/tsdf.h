@@ -29,9 +29,11 @@ struct TsdfVolume {
   ViewEvidenceStats stats;
 };
 
-// Deterministic like AccumulateUnaries. Throws ValueError for invalid options.
+// Deterministic like AccumulateUnaries, and like it reads the views' files or
+// `maps`. Throws ValueError for invalid options or bad maps.
 TsdfVolume IntegrateTsdf(const Dataset& dataset, const GridSpec& spec,
-                         const DataTermOptions& options, const ViewProgress& progress = {});
+                         const DataTermOptions& options, const ViewProgress& progress = {},
+                         const ViewMapSource& maps = {});
 
 // Two labels {free, occupied}: occupied where weight > 0 and tsdf < 0, and,
 // when the volume was carved, where weight = 0 (no view saw through it); the

@@ -214,9 +214,7 @@ BlockCase Classify(const BlockFootprint& f, const PreparedView& view, int height
   return BlockCase::kVoxels;
 }
 
-PreparedView PrepareView(const Dataset& dataset, const View& view, double voxel_size_m,
-                         const DataTermOptions& options) {
-  ViewEvidence ev = PrepareViewEvidence(dataset, view, options);
+PreparedView PrepareView(ViewEvidence ev, double voxel_size_m, const DataTermOptions& options) {
   PreparedView out;
   out.stats = ev.stats;
   const size_t pixels = ev.depth.size();
@@ -326,7 +324,8 @@ bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_si
 }
 
 UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
-                              const DataTermOptions& options, const ViewProgress& progress) {
+                              const DataTermOptions& options, const ViewProgress& progress,
+                              const ViewMapSource& maps) {
   std::string why;
   if (!options.Check(&why)) throw ValueError(why);
   if (!spec.Check(&why)) throw ValueError(why);
@@ -349,7 +348,7 @@ UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
       sizeof(PixelRule) + (semantic ? 2 * n * sizeof(float) : 0) + 4 * sizeof(float);
   out.stats = AccumulateInBatches<PreparedView>(
       dataset, out.layout, bytes_per_pixel, options.evidence_budget_mib, progress,
-      [&](int vi) { return PrepareView(dataset, dataset.views[vi], spec.voxel_size_m, options); },
+      [&](int vi) { return PrepareView(EvidenceOf(dataset, vi, options, maps), spec.voxel_size_m, options); },
       [&](int b, bool first_batch, const std::vector<PreparedView>& batch,
           const std::vector<ViewProjector>& projectors) {
         float* block = &out.costs[static_cast<size_t>(b) * n * kDataBlockVoxels];

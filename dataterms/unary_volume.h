@@ -43,9 +43,11 @@ struct UnaryVolume {
 using ViewProgress = std::function<void(int done, int total)>;
 
 // TV-Flux or semantic (options.kind); throws ValueError for kTsdf, invalid
-// options, or bad maps (see PrepareViewEvidence).
+// options, or bad maps (see MakeViewEvidence). The maps come from the views'
+// files, or from `maps` when it is set (the same costs for the same maps).
 UnaryVolume AccumulateUnaries(const Dataset& dataset, const GridSpec& spec,
-                              const DataTermOptions& options, const ViewProgress& progress = {});
+                              const DataTermOptions& options, const ViewProgress& progress = {},
+                              const ViewMapSource& maps = {});
 
 // The costs one view adds to one voxel at depth z_m when its pixel has
 // evidence `ev` at index `pixel` (exposed for tests and the ray-potential

@@ -56,10 +56,26 @@ std::vector<int> MapScoreChannels(const std::vector<std::string>& channels,
 
 namespace {
 
-void CheckSize(const FloatImage& map, const Camera& cam, const std::filesystem::path& path) {
+void CheckSize(const FloatImage& map, const Camera& cam, const std::string& source) {
   if (map.width != cam.width || map.height != cam.height)
-    throw ValueError(fmt::format("{}: map is {}x{} but the view's camera is {}x{}", path.string(),
+    throw ValueError(fmt::format("{}: map is {}x{} but the view's camera is {}x{}", source,
                                  map.width, map.height, cam.width, cam.height));
+}
+
+// A one-channel map's values must be finite and >= 0, as the map readers
+// require (a caller's maps have not been through them): one flag over the
+// map, the message from a second look.
+void CheckNonNegative(const FloatImage& map, const char* what, const std::string& source) {
+  if (map.channels() != 1)
+    throw ValueError(fmt::format("{}: a {} map has one channel, not {}", source, what, map.channels()));
+  int bad = 0;  // an int, not a bool, so that the loop vectorises
+  for (const float v : map.data)
+    bad |= static_cast<int>(!(v >= 0.0f)) | static_cast<int>(!(v <= std::numeric_limits<float>::max()));
+  if (bad == 0) return;
+  for (size_t i = 0; i < map.data.size(); ++i)
+    if (!(std::isfinite(map.data[i]) && map.data[i] >= 0))
+      throw ValueError(fmt::format("{}: {} at pixel ({}, {}) is {}; it must be finite and >= 0", source,
+                                   what, i % map.width, i / map.width, map.data[i]));
 }
 
 // −ln q for q in (0, 1] (float; finite q > 0 only): q = m·2^e with m in
@@ -90,8 +106,7 @@ inline float NegLog(float q) {
 // per pixel, their logarithms over the whole view at once (NegLog, a
 // vectorised loop), then free space's cost and the sky cost per pixel.
 void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_map, int num_labels,
-                    const DataTermOptions& options, const std::filesystem::path& path,
-                    ViewEvidence* ev) {
+                    const DataTermOptions& options, const std::string& source, ViewEvidence* ev) {
   const size_t pixels = static_cast<size_t>(ev->width) * ev->height;
   const int channels = scores.channels();
   // Every value must be a probability: one flag over the map, the message from a second look.
@@ -106,7 +121,7 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
       if (std::isfinite(v) && v >= 0) continue;
       const size_t i = k / channels;
       throw ValueError(fmt::format("{}: pixel ({}, {}) channel '{}' = {} is not a probability",
-                                   path.string(), i % ev->width, i / ev->width,
+                                   source, i % ev->width, i / ev->width,
                                    scores.channel_names[k % channels], v));
     }
   }
@@ -207,8 +222,27 @@ void SetNearFreeSpace(const DataTermOptions& options, ViewEvidence* ev) {
 
 }  // namespace
 
-ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
-                                 const DataTermOptions& options) {
+ViewMaps ReadViewMaps(const View& view, const DataTermOptions& options) {
+  ViewMaps maps;
+  if (view.depth_path.empty()) throw ValueError(fmt::format("view '{}' has no depth map", view.name));
+  maps.depth = ReadDepthMap(view.depth_path);
+  maps.depth_source = view.depth_path.string();
+  if (options.use_confidence && !view.confidence_path.empty()) {
+    maps.confidence = ReadConfidenceMap(view.confidence_path);
+    maps.confidence_source = view.confidence_path.string();
+  }
+  if (options.kind == DataTermKind::kSemantic) {
+    if (view.scores_path.empty())
+      throw ValueError(fmt::format(
+          "view '{}' has no class score map, which the semantic data term needs", view.name));
+    maps.scores = ReadExr(view.scores_path);
+    maps.scores_source = view.scores_path.string();
+  }
+  return maps;
+}
+
+ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const ViewMaps& maps,
+                              const DataTermOptions& options) {
   const Camera& cam = dataset.CameraOf(view);
   ViewEvidence ev;
   ev.width = cam.width;
@@ -217,13 +251,15 @@ ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
   const size_t pixels = static_cast<size_t>(cam.width) * cam.height;
   ev.stats.pixels = static_cast<std::int64_t>(pixels);
 
-  if (view.depth_path.empty())
-    throw ValueError(fmt::format("view '{}' has no depth map", view.name));
-  FloatImage depth = ReadDepthMap(view.depth_path);
-  CheckSize(depth, cam, view.depth_path);
-  ev.depth = std::move(depth.data);
+  auto source = [&](const std::string& s, const char* what) {
+    return s.empty() ? fmt::format("view '{}' {} map", view.name, what) : s;
+  };
+  const std::string depth_source = source(maps.depth_source, "depth");
+  CheckSize(maps.depth, cam, depth_source);
+  CheckNonNegative(maps.depth, "depth", depth_source);
+  ev.depth = maps.depth.data;
   for (float& d : ev.depth) {
-    if (!(d > 0)) {  // 0 (the map readers reject NaN and negatives)
+    if (!(d > 0)) {  // 0: no measurement (negatives and NaN were refused above)
       ++ev.stats.missing_depth;
       d = 0;
     } else if (d > options.max_depth_m) {
@@ -234,26 +270,42 @@ ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
     }
   }
 
-  ev.weight.assign(pixels, 1.0f);
-  if (options.use_confidence && !view.confidence_path.empty()) {
-    FloatImage confidence = ReadConfidenceMap(view.confidence_path);
-    CheckSize(confidence, cam, view.confidence_path);
-    ev.weight = std::move(confidence.data);
+  if (options.use_confidence && !maps.confidence.empty()) {
+    const std::string confidence_source = source(maps.confidence_source, "confidence");
+    CheckSize(maps.confidence, cam, confidence_source);
+    CheckNonNegative(maps.confidence, "confidence", confidence_source);
+    ev.weight = maps.confidence.data;
+  } else {
+    ev.weight.assign(pixels, 1.0f);
   }
 
   SetNearFreeSpace(options, &ev);
 
   if (options.kind == DataTermKind::kSemantic) {
-    if (view.scores_path.empty())
+    if (maps.scores.empty())
       throw ValueError(fmt::format(
           "view '{}' has no class score map, which the semantic data term needs", view.name));
-    FloatImage scores = ReadExr(view.scores_path);
-    CheckSize(scores, cam, view.scores_path);
+    const std::string scores_source = source(maps.scores_source, "score");
+    CheckSize(maps.scores, cam, scores_source);
     const std::vector<int> channel_map =
-        MapScoreChannels(scores.channel_names, dataset.labels, view.scores_path.string());
-    FillClassCosts(scores, channel_map, ev.num_labels, options, view.scores_path, &ev);
+        MapScoreChannels(maps.scores.channel_names, dataset.labels, scores_source);
+    FillClassCosts(maps.scores, channel_map, ev.num_labels, options, scores_source, &ev);
   }
   return ev;
+}
+
+ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
+                                 const DataTermOptions& options) {
+  return MakeViewEvidence(dataset, view, ReadViewMaps(view, options), options);
+}
+
+ViewEvidence EvidenceOf(const Dataset& dataset, int vi, const DataTermOptions& options,
+                        const ViewMapSource& maps) {
+  const View& view = dataset.views[vi];
+  if (!maps) return PrepareViewEvidence(dataset, view, options);
+  const std::shared_ptr<const ViewMaps> given = maps(vi);
+  if (!given) throw ValueError(fmt::format("view '{}': the map source gave no maps", view.name));
+  return MakeViewEvidence(dataset, view, *given, options);
 }
 
 }  // namespace semrec

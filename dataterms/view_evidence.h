@@ -18,11 +18,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dataterms/dataterm_options.h"
 #include "engine/dataset/dataset.h"
+#include "engine/image/image.h"
 
 namespace semrec {
 
@@ -57,11 +60,42 @@ struct ViewEvidence {
   }
 };
 
-// Loads the view's maps and turns them into evidence. Throws ValueError/
-// FormatError naming the file when a map's size differs from the camera's, a
-// score channel maps to nothing, or the semantic term has no score map.
+// The decoded maps of one view: what PrepareViewEvidence reads from the
+// view's files, or what a caller hands over from memory (a network or a
+// stereo run in the same process, a benchmark that leaves decoding out).
+// Each *_source names its map in messages (a path, or the caller's name).
+struct ViewMaps {
+  FloatImage depth;       // one channel, metres along z; 0 = no depth
+  FloatImage confidence;  // one channel, >= 0; empty = every pixel weighs 1
+  FloatImage scores;      // one channel per class, named; empty without scores
+  std::string depth_source, confidence_source, scores_source;
+};
+
+// Reads the maps that `options` uses from the view's files: the depth; the
+// confidence with use_confidence; the scores for the semantic term. Throws
+// ValueError naming the view when a needed map has no file, and the readers'
+// IoError/FormatError/ValueError naming the file.
+ViewMaps ReadViewMaps(const View& view, const DataTermOptions& options);
+
+// Turns decoded maps into evidence. Checks what the map readers check (depth
+// and confidence finite and >= 0, scores probabilities) and that every map
+// has the camera's size; throws ValueError naming the map's source and the
+// pixel or the sizes, or the channel that maps to no label.
+ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const ViewMaps& maps,
+                              const DataTermOptions& options);
+
+// MakeViewEvidence(dataset, view, ReadViewMaps(view, options), options).
 ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
                                  const DataTermOptions& options);
+
+// Where the data terms get view `view_index`'s maps (dataset order) instead of
+// reading its files; called from several threads at once. Empty = the files.
+using ViewMapSource = std::function<std::shared_ptr<const ViewMaps>(int view_index)>;
+
+// View vi's evidence: from maps(vi) when the source is set, else from its
+// files (PrepareViewEvidence). Throws ValueError when the source gives none.
+ViewEvidence EvidenceOf(const Dataset& dataset, int vi, const DataTermOptions& options,
+                        const ViewMapSource& maps);
 
 // Which label each score channel feeds: a label index, kSkyChannel or
 // kIgnoredChannel. Throws ValueError naming `source` and the channel.
