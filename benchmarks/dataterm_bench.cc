@@ -161,20 +161,22 @@ void BM_ProjectOnly(benchmark::State& state) {
 BENCHMARK(BM_ProjectOnly)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The other floor: reading every view's depth and score maps and turning
-// them into per-pixel evidence (PrepareViewEvidence, views in parallel as the
-// batches load them), no grid.
-void BM_PrepareEvidence(benchmark::State& state) {
+// them into per-pixel evidence (views in parallel as the batches load them),
+// no grid; `mem`: the maps decoded beforehand, only the turning.
+void BM_PrepareEvidence(benchmark::State& state, bool in_memory) {
   const Dataset& dataset = DemoDataset();
   DataTermOptions options;  // semantic
   const int n = static_cast<int>(dataset.views.size());
+  const ViewMapSource maps = in_memory ? InMemory() : ViewMapSource();
   for (auto _ : state) {
     std::vector<ViewEvidence> evidence(static_cast<size_t>(n));
-    tbb::parallel_for(0, n, [&](int v) { evidence[v] = PrepareViewEvidence(dataset, dataset.views[v], options); });
+    tbb::parallel_for(0, n, [&](int v) { evidence[v] = EvidenceOf(dataset, v, options, maps); });
     benchmark::DoNotOptimize(evidence.data());
   }
   ReportRays(state, dataset);
 }
-BENCHMARK(BM_PrepareEvidence)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PrepareEvidence, files, false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PrepareEvidence, mem, true)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Tsdf(benchmark::State& state, bool in_memory) {
   const Dataset& dataset = DemoDataset();

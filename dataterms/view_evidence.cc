@@ -128,27 +128,26 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
   // Pass 1: q[l] = p_l for the occupied labels and q[0] = p_sky, per pixel
   // (1 where the pixel has no class mass: −ln 1 = 0, so its costs, and its
   // free cost from them, are 0 without a case of their own, and sky does not
-  // win there).
+  // win there). Each label's channels are listed once per view (sky's under
+  // label 0), so a pixel sums them in registers, in channel order; the total
+  // runs over the kept channels in channel order too.
   const int n = num_labels;
+  std::vector<int> first(static_cast<size_t>(n) + 1, 0), listed;
+  for (int l = 0; l < n; ++l) {
+    first[l] = static_cast<int>(listed.size());
+    for (int c = 0; c < channels; ++c)
+      if (channel_map[c] == (l == 0 ? kSkyChannel : l)) listed.push_back(c);
+  }
+  first[n] = static_cast<int>(listed.size());
+  std::vector<float> keep(static_cast<size_t>(channels));
+  for (int c = 0; c < channels; ++c) keep[c] = channel_map[c] == kIgnoredChannel ? 0.0f : 1.0f;
   ev->class_cost.resize(pixels * n);
   ev->sky_cost.assign(pixels, 0.0f);
   std::vector<std::uint8_t> sky_wins(pixels, 0);
-  std::vector<float> p(n);
   for (size_t i = 0; i < pixels; ++i) {
-    std::fill(p.begin(), p.end(), 0.0f);
-    float sky = 0.0f, total = 0.0f;
     const float* in = &scores.data[i * channels];
-    for (int c = 0; c < channels; ++c) {
-      const int target = channel_map[c];
-      if (target == kIgnoredChannel) continue;
-      const float v = in[c];
-      total += v;
-      if (target == kSkyChannel) {
-        sky += v;
-      } else {
-        p[target] += v;
-      }
-    }
+    float total = 0.0f;
+    for (int c = 0; c < channels; ++c) total += keep[c] * in[c];
     float* q = &ev->class_cost[i * n];
     if (total <= 0) {  // all mass on ignored classes: no class evidence
       std::fill(q, q + n, 1.0f);
@@ -156,11 +155,12 @@ void FillClassCosts(const FloatImage& scores, const std::vector<int>& channel_ma
     }
     const float inv_total = 1.0f / total;
     float best_occupied_p = 0.0f;
-    for (int l = 1; l < n; ++l) {
-      q[l] = p[l] * inv_total;
-      best_occupied_p = std::max(best_occupied_p, q[l]);
+    for (int l = 0; l < n; ++l) {
+      float p = 0.0f;
+      for (int k = first[l]; k < first[l + 1]; ++k) p += in[listed[k]];
+      q[l] = p * inv_total;
+      if (l > 0) best_occupied_p = std::max(best_occupied_p, q[l]);
     }
-    q[0] = sky * inv_total;
     sky_wins[i] = q[0] > best_occupied_p;
   }
   // Pass 2: costs min(−log q, clamp); q = 0 costs the clamp.
