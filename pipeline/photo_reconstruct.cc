@@ -145,6 +145,19 @@ bool HasScoreSource(const ScoreOptions& s) {
   return !s.model.empty() || !s.from_labels.empty() || !s.from_scores.empty();
 }
 
+// The files and folders the score options name must exist (IoError naming
+// the option and the path). The network file itself is found through the
+// description (model_dir, $SEMREC_SHARED_DATA) and checked where it is loaded.
+void CheckScoreSourcesExist(const ScoreOptions& s) {
+  const std::pair<const char*, const fs::path*> sources[] = {
+      {"scores.model", &s.model}, {"scores.from_labels", &s.from_labels},
+      {"scores.from_scores", &s.from_scores}, {"scores.label_map", &s.label_map}};
+  std::error_code ec;
+  for (const auto& [field, path] : sources)
+    if (!path->empty() && !fs::exists(*path, ec))
+      throw IoError(*path, fmt::format("{} does not exist (from the command line, or recorded in the workspace)", field));
+}
+
 // The posed, undistorted views: COLMAP's SfM result, or the given model
 // (undistorted through COLMAP when its cameras have distortion).
 Dataset LoadPoses(const PhotoReconstructOptions& o, const PhotoWorkspace& ws) {
@@ -247,6 +260,12 @@ ReconstructInput DetectReconstructInput(const fs::path& path) {
 
 PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options) {
   PhotoReconstructOptions o = options;
+  // The scores stage records its sources, and a later `semrec reconstruct WS`
+  // from another folder reuses them: sources given now are made absolute.
+  // Recorded ones are taken as recorded, so that continuing a workspace whose
+  // sources an earlier version recorded relative is not a change of options.
+  for (fs::path* p : {&o.scores.model, &o.scores.from_labels, &o.scores.from_scores, &o.scores.label_map})
+    if (!p->empty() && p->is_relative()) *p = fs::absolute(*p).lexically_normal();
   const bool existing = PhotoWorkspace::IsWorkspace(o.workspace);
   if (existing && !HasScoreSource(o.scores)) {
     // Continuing without naming the scores again: keep the ones it was made with.
@@ -261,11 +280,6 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
       o.scores.half_float = sig.value("half_float", o.scores.half_float);
     }
   }
-  // The scores stage records its sources, and a later `semrec reconstruct WS`
-  // from another folder reuses them: keep them absolute (sources recorded
-  // relative by earlier versions are taken from the current folder, as they were).
-  for (fs::path* p : {&o.scores.model, &o.scores.from_labels, &o.scores.from_scores, &o.scores.label_map})
-    if (!p->empty() && p->is_relative()) *p = fs::absolute(*p).lexically_normal();
   std::string why;
   if (!o.Check(&why)) throw ValueError(why);
   fs::path images = o.images;
@@ -387,6 +401,9 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     seconds["scores"] = "cached";
   } else {
     CheckCancel(o.cancel_flag, "scores");
+    // A source that is not there fails before the finished stages are
+    // forgotten: the workspace stays as it was.
+    CheckScoreSourcesExist(o.scores);
     const bool changed = ws.Stages().contains("scores");
     ws.ForgetFrom("scores");
     ScoreOptions scores = o.scores;

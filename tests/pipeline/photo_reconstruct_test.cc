@@ -337,6 +337,49 @@ TEST(PhotoReconstruct, RelativeScoreSourcesAreFoundFromAnotherFolder) {
   EXPECT_EQ(fs::path(sig["from_labels"].get<std::string>()), (dir / "labels").lexically_normal()) << sig.dump();
 }
 
+TEST(PhotoReconstruct, SourcesRecordedRelativeByAnEarlierVersionAreNoChange) {
+  // Versions before 770b031 recorded the score sources as given, relative to
+  // the folder of that run. Continuing such a workspace from another folder
+  // without naming the scores keeps every stage.
+  testing::ScratchDir dir;
+  PhotoReconstructOptions o = PlaneViewsOptions(dir.path());
+  o.scores.from_labels = dir / "labels";
+  ReconstructPhotos(o);
+  const fs::path stages_file = o.workspace / "stages.json";
+  nlohmann::json stages = nlohmann::json::parse(ReadFileToString(stages_file));
+  stages["scores"]["signature"]["from_labels"] = "labels";
+  WriteTextFileAtomically(stages_file, stages.dump(2));
+  const fs::path cwd = fs::current_path();
+  fs::create_directories(dir / "elsewhere");
+  fs::current_path(dir / "elsewhere");
+  PhotoReconstructOptions again = o;
+  again.scores = ScoreOptions{};
+  PhotoReconstructResult second;
+  EXPECT_NO_THROW(second = ReconstructPhotos(again));
+  fs::current_path(cwd);
+  EXPECT_EQ(second.stage_seconds["scores"], "cached") << second.stage_seconds.dump();
+  EXPECT_EQ(second.stage_seconds["fusion"], "cached") << second.stage_seconds.dump();
+}
+
+TEST(PhotoReconstruct, AMissingScoreSourceFailsBeforeAnyStageIsForgotten) {
+  testing::ScratchDir dir;
+  PhotoReconstructOptions o = PlaneViewsOptions(dir.path());
+  o.scores.from_labels = dir / "labels";
+  ReconstructPhotos(o);
+  const nlohmann::json before = PhotoWorkspace::Open(o.workspace).Stages();
+  ASSERT_TRUE(before.contains("scores") && before.contains("fusion")) << before.dump();
+  PhotoReconstructOptions again = o;
+  again.scores.from_labels = dir / "no-such-labels";
+  try {
+    ReconstructPhotos(again);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("no-such-labels"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scores.from_labels"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(PhotoWorkspace::Open(o.workspace).Stages(), before);
+}
+
 TEST(PhotoReconstruct, SemanticFusionWithoutScoresIsAnOptionError) {
   PhotoReconstructOptions o;
   o.images = "photos";
