@@ -57,13 +57,15 @@ json SceneSignature(const SceneFrameOptions& s) {
           {"ransac_iterations", s.ransac_iterations},
           {"roi", RoiJson(s.roi)},
           {"roi_percentile", s.roi_percentile},
+          {"roi_min_views", s.roi_min_views},
+          {"roi_max_reach", s.roi_max_reach},
           {"roi_margin", s.roi_margin},
           {"scale_m_per_unit", s.scale_m_per_unit},
           {"camera_height_m", s.camera_height_m}};
 }
 
 // The options of SceneSignature that only move the region of interest.
-constexpr const char* kRegionKeys[] = {"roi", "roi_percentile", "roi_margin"};
+constexpr const char* kRegionKeys[] = {"roi", "roi_percentile", "roi_margin", "roi_min_views", "roi_max_reach"};
 
 // True when two dataset signatures differ at most in the region's options:
 // the poses, the frame and the images are then those of the workspace.
@@ -83,9 +85,7 @@ void UpdateRegion(const fs::path& dataset_dir, const SceneFrameOptions& scene, b
   const Dataset d = ReadSemrecDataset(dataset_dir);
   const fs::path frame_file = dataset_dir / "scene_frame.json";
   SceneFrame frame = ReadSceneFrame(frame_file);
-  std::vector<Eigen::Vector3d> points;
-  for (const SparsePoint& p : d.points) points.push_back(p.xyz);
-  frame.roi = RegionOfInterest(points, scene, frame.ground_input.has_value() && scene.align_up);
+  frame.roi = RegionOfInterest(d, Rigid3d(), scene, frame.ground_input.has_value() && scene.align_up);
   Eigen::AlignedBox3d roi = frame.roi;
   if (roi.isEmpty() && maps_complete) roi = RoiFromDepthMaps(d, scene.roi_percentile, scene.roi_margin);
   WriteSceneFrame(frame, frame_file);

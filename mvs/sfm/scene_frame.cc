@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -131,6 +132,9 @@ bool SceneFrameOptions::Check(std::string* why) const {
   if (!(min_ground_support > 0 && min_ground_support <= 1))
     return fail(fmt::format("scene.min_ground_support = {} must be in (0, 1]", min_ground_support));
   if (ransac_iterations < 1) return fail(fmt::format("scene.ransac_iterations = {} must be >= 1", ransac_iterations));
+  if (roi_min_views < 0) return fail(fmt::format("scene.roi_min_views = {} must be >= 0", roi_min_views));
+  if (!(roi_max_reach > 0 && std::isfinite(roi_max_reach)))
+    return fail(fmt::format("scene.roi_max_reach = {} must be > 0", roi_max_reach));
   if (!(roi_percentile >= 0 && roi_percentile < 50))
     return fail(fmt::format("scene.roi_percentile = {} must be in [0, 50)", roi_percentile));
   if (!(roi_margin >= 0)) return fail(fmt::format("scene.roi_margin = {} must be >= 0", roi_margin));
@@ -174,6 +178,43 @@ Eigen::AlignedBox3d RegionOfInterest(const std::vector<Eigen::Vector3d>& aligned
   hi += margin;
   if (ground_at_origin) lo.z() = std::min(lo.z(), -margin.z());
   return Eigen::AlignedBox3d(lo, hi);
+}
+
+Eigen::AlignedBox3d RegionOfInterest(const Dataset& dataset, const Rigid3d& aligned_from_input,
+                                     const SceneFrameOptions& o, bool ground_at_origin) {
+  if (!o.roi.isEmpty()) return o.roi;
+  std::vector<Eigen::Vector3d> all;
+  for (const SparsePoint& p : dataset.points)
+    if (p.xyz.allFinite()) all.push_back(aligned_from_input * p.xyz);
+  if (o.roi_min_views == 0 || all.empty()) return RegionOfInterest(all, o, ground_at_origin);
+  // The cameras' box and the median distance from a camera to a point it sees.
+  std::map<std::uint32_t, Eigen::Vector3d> centre;
+  Eigen::AlignedBox3d cameras;
+  for (const View& v : dataset.views) {
+    centre[v.image_id] = v.cam_from_world.Center();
+    cameras.extend(aligned_from_input * v.cam_from_world.Center());
+  }
+  std::vector<double> distances;
+  for (const SparsePoint& p : dataset.points)
+    for (const TrackElement& t : p.track)
+      if (auto it = centre.find(t.image_id); it != centre.end() && p.xyz.allFinite())
+        distances.push_back((p.xyz - it->second).norm());
+  std::vector<Eigen::Vector3d> seen;
+  if (!distances.empty()) {
+    const double reach = o.roi_max_reach * Percentile(distances, 50.0);
+    const Eigen::AlignedBox3d bound(cameras.min() - Eigen::Vector3d::Constant(reach),
+                                    cameras.max() + Eigen::Vector3d::Constant(reach));
+    for (const SparsePoint& p : dataset.points) {
+      if (!p.xyz.allFinite() || static_cast<int>(p.track.size()) < o.roi_min_views) continue;
+      const Eigen::Vector3d x = aligned_from_input * p.xyz;
+      if (bound.contains(x)) seen.push_back(x);
+    }
+  }
+  constexpr std::size_t kMinRegionPoints = 20;
+  if (seen.size() < kMinRegionPoints) return RegionOfInterest(all, o, ground_at_origin);
+  SceneFrameOptions whole = o;
+  whole.roi_percentile = 0;
+  return RegionOfInterest(seen, whole, ground_at_origin);
 }
 
 SceneFrame EstimateSceneFrame(const Dataset& dataset, const SceneFrameOptions& o) {
@@ -220,10 +261,7 @@ SceneFrame EstimateSceneFrame(const Dataset& dataset, const SceneFrameOptions& o
     if (f.ground_input) origin.z() = -(*f.ground_input)[3];  // n = up: rotated ground is z = -d
     f.aligned_from_input = Rigid3d(r, -origin);
   }
-  std::vector<Eigen::Vector3d> aligned;
-  if (o.roi.isEmpty())
-    for (const auto& p : pts) aligned.push_back(f.aligned_from_input * p);
-  f.roi = RegionOfInterest(aligned, o, f.ground_input && o.align_up);
+  f.roi = RegionOfInterest(dataset, f.aligned_from_input, o, f.ground_input && o.align_up);
   if (o.scale_m_per_unit > 0) {
     f.scale_m_per_unit = o.scale_m_per_unit;
     f.scale_known = true;

@@ -9,10 +9,15 @@
 // least `min_ground_support` of the points, its least-squares normal (oriented
 // towards the cameras) is the up direction: ground is levelled more precisely
 // than cameras are held. Otherwise the camera mean is kept.
-// Region of interest: in the aligned frame, the `roi_percentile` and
-// 100 − `roi_percentile` percentiles of the points per axis, grown by
-// `roi_margin` of the box size on every side (and down to below the ground
-// plane when one was found).
+// Region of interest, in the aligned frame: the whole extent of the sparse
+// points that at least `roi_min_views` views see (short tracks are where SfM's
+// outliers are; long ones reach the far end of a street and the tops of its
+// facades, which percentiles cut away), kept within `roi_max_reach` median
+// observation distances of the cameras (far hills seen by every view do not
+// stretch the grid); without tracks, or with fewer than 20 such points, the
+// `roi_percentile` and 100 − `roi_percentile` percentiles of all points per
+// axis. Then grown by `roi_margin` of the box size on every side (and down to
+// below the ground plane when one was found).
 //
 //   SceneFrame frame = EstimateSceneFrame(dataset, SceneFrameOptions{});
 //   ApplySceneFrame(frame, &dataset);   // poses and points rotated: up = +z, roi set
@@ -49,7 +54,15 @@ struct SceneFrameOptions {
   int ransac_iterations = 1000;
   // Region of interest in the aligned frame, overriding the estimate (empty = estimate).
   Eigen::AlignedBox3d roi;
-  // Lower percentile of the points per axis bounding the ROI (in [0, 50)).
+  // Points seen by at least this many views bound the ROI by their whole
+  // extent (>= 0; 0 = off: the percentiles below, of all points).
+  int roi_min_views = 5;
+  // Those points count within this many median observation distances (a
+  // camera to a point it sees) of the cameras' bounding box (> 0).
+  double roi_max_reach = 10.0;
+  // Lower percentile of the points per axis bounding the ROI when the rule
+  // above does not apply (in [0, 50)); also the depth maps' percentile where
+  // they give the region.
   double roi_percentile = 2.0;
   // Margin added on every side, as a share of the box size per axis (>= 0).
   double roi_margin = 0.1;
@@ -82,6 +95,12 @@ struct SceneFrame {
 // z = −margin when `ground_at_origin` (a ground plane was found and aligned to
 // z = 0). Empty when nothing is given and there are no points.
 Eigen::AlignedBox3d RegionOfInterest(const std::vector<Eigen::Vector3d>& aligned_points,
+                                     const SceneFrameOptions& options, bool ground_at_origin);
+
+// The region of a dataset's sparse points and views (in its own frame; the
+// box in the frame of `aligned_from_input`): the rule of the header comment,
+// then the margins of the overload above.
+Eigen::AlignedBox3d RegionOfInterest(const Dataset& dataset, const Rigid3d& aligned_from_input,
                                      const SceneFrameOptions& options, bool ground_at_origin);
 
 // Throws ValueError when the options fail Check() or the dataset has no view.

@@ -281,6 +281,20 @@ TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
   EXPECT_TRUE(ReconstructPhotos(o).stage_seconds["fusion"].is_number());
   EXPECT_TRUE(ReadSemrecDataset(dataset_dir).roi.isApprox(small));
 
+  // A workspace of a version before roi_min_views and roi_max_reach: its
+  // signature lacks them, which is no change besides the region.
+  {
+    PhotoWorkspace ws = PhotoWorkspace::Open(o.workspace);
+    nlohmann::json sig = ws.Stages()["dataset"]["signature"];
+    ASSERT_TRUE(sig["scene"].contains("roi_min_views")) << sig.dump();
+    sig["scene"].erase("roi_min_views");
+    sig["scene"].erase("roi_max_reach");
+    ws.MarkStageDone("dataset", sig, 0.0);
+    const PhotoReconstructResult older = ReconstructPhotos(o);
+    EXPECT_EQ(older.stage_seconds["depth"], "cached") << older.stage_seconds.dump();
+    EXPECT_TRUE(ReadSemrecDataset(dataset_dir).roi.isApprox(small));
+  }
+
   o.scene.roi = Eigen::AlignedBox3d();  // back to the estimate: no points, so the depth maps' region again
   const PhotoReconstructResult back = ReconstructPhotos(o);
   EXPECT_EQ(back.stage_seconds["depth"], "cached") << back.stage_seconds.dump();

@@ -281,3 +281,109 @@ TEST(SceneFrame, BadSceneFrameFilesNameTheFileAndTheKey) {
 
 }  // namespace
 }  // namespace semrec
+
+namespace semrec {
+namespace {
+
+// Cameras along y from 0 to 10 at x = z = 0 (image ids 1..11), a block of
+// points seen by many of them, and whatever the test adds.
+struct TrackScene {
+  Dataset dataset;
+  std::uint64_t next_id = 1;
+  TrackScene() {
+    for (int i = 0; i <= 10; ++i) {
+      View v;
+      v.image_id = static_cast<std::uint32_t>(i + 1);
+      v.name = fmt::format("{}.png", i);
+      v.cam_from_world = Rigid3d(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, -i, 0));  // centre (0, i, 0)
+      dataset.views.push_back(v);
+    }
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> x(-3, 3), y(2, 12), z(0, 4);
+    for (int k = 0; k < 400; ++k) Add({x(rng), y(rng), z(rng)}, 8);
+  }
+  // A point seen by the first `views` cameras.
+  void Add(const Eigen::Vector3d& xyz, int views) {
+    SparsePoint p;
+    p.id = next_id++;
+    p.xyz = xyz;
+    for (int i = 0; i < views; ++i) p.track.push_back({static_cast<std::uint32_t>(i + 1), 0});
+    dataset.points.push_back(p);
+  }
+};
+
+// min/max of `pts` grown by `margin` of the size on every side.
+Eigen::AlignedBox3d Grown(const std::vector<Eigen::Vector3d>& pts, double margin) {
+  Eigen::AlignedBox3d box;
+  for (const auto& p : pts) box.extend(p);
+  const Eigen::Vector3d m = margin * box.sizes();
+  return Eigen::AlignedBox3d(box.min() - m, box.max() + m);
+}
+
+TEST(SceneFrame, TrackedPointsBoundTheRegionByTheirWholeExtent) {
+  TrackScene t;
+  std::vector<Eigen::Vector3d> tracked;
+  for (const SparsePoint& p : t.dataset.points) tracked.push_back(p.xyz);
+  // The far street: a thin tail of well-seen points out to y = 40, 2 % of them.
+  for (int k = 0; k < 8; ++k) {
+    t.Add({0.5 * k - 2, 14.0 + 3.5 * k, 6.0 + 0.25 * k}, 6);
+    tracked.push_back(t.dataset.points.back().xyz);
+  }
+  // Outliers of short tracks, far off on every side (1.4 % of the points).
+  for (int k = 0; k < 6; ++k) t.Add({k % 2 ? 60.0 : -60.0, 5.0 + k, k % 3 ? 30.0 : -30.0}, 2);
+  SceneFrameOptions o;
+  const Eigen::AlignedBox3d roi = RegionOfInterest(t.dataset, Rigid3d(), o, false);
+  const Eigen::AlignedBox3d expected = Grown(tracked, o.roi_margin);
+  EXPECT_LT((roi.min() - expected.min()).norm(), 1e-9) << roi.min().transpose();
+  EXPECT_LT((roi.max() - expected.max()).norm(), 1e-9) << roi.max().transpose();
+  EXPECT_GT(roi.max().y(), 40.0);  // the tail is in
+
+  // Off: the percentiles of all points cut the tail (and trim the outliers).
+  SceneFrameOptions off = o;
+  off.roi_min_views = 0;
+  const Eigen::AlignedBox3d cut = RegionOfInterest(t.dataset, Rigid3d(), off, false);
+  EXPECT_LT(cut.max().y(), 25.0);
+  EXPECT_LT(cut.max().x(), 10.0);
+  // The box moves with the frame it is asked in.
+  const Rigid3d shift(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, 2, 3));
+  const Eigen::AlignedBox3d shifted = RegionOfInterest(t.dataset, shift, o, false);
+  EXPECT_LT((shifted.min() - expected.min() - Eigen::Vector3d(1, 2, 3)).norm(), 1e-9);
+}
+
+TEST(SceneFrame, FarPointsSeenByManyViewsDoNotStretchTheRegion) {
+  TrackScene t;
+  std::vector<Eigen::Vector3d> near;
+  for (const SparsePoint& p : t.dataset.points) near.push_back(p.xyz);
+  // A hill 600 m away that every camera sees: 60 median observation distances.
+  for (int k = 0; k < 40; ++k) t.Add({0.5 * k, 600.0, 20.0 + k}, 11);
+  SceneFrameOptions o;
+  const Eigen::AlignedBox3d roi = RegionOfInterest(t.dataset, Rigid3d(), o, false);
+  const Eigen::AlignedBox3d expected = Grown(near, o.roi_margin);
+  EXPECT_LT((roi.max() - expected.max()).norm(), 1e-9) << roi.max().transpose();
+  o.roi_max_reach = 1000;  // allowed that far, the hill is in
+  EXPECT_GT(RegionOfInterest(t.dataset, Rigid3d(), o, false).max().y(), 600.0);
+}
+
+TEST(SceneFrame, FewTrackedPointsFallBackToThePercentiles) {
+  TrackScene t;
+  for (SparsePoint& p : t.dataset.points) p.track.resize(p.id <= 19 ? 8 : 2);  // 19 points seen by 8 views
+  std::vector<Eigen::Vector3d> all;
+  for (const SparsePoint& p : t.dataset.points) all.push_back(p.xyz);
+  SceneFrameOptions o;
+  const Eigen::AlignedBox3d roi = RegionOfInterest(t.dataset, Rigid3d(), o, true);
+  const Eigen::AlignedBox3d percentiles = RegionOfInterest(all, o, true);
+  EXPECT_TRUE(roi.isApprox(percentiles)) << roi.min().transpose() << " / " << percentiles.min().transpose();
+  for (SparsePoint& p : t.dataset.points) p.track.clear();  // no tracks at all
+  EXPECT_TRUE(RegionOfInterest(t.dataset, Rigid3d(), o, true).isApprox(percentiles));
+  o.roi_min_views = -1;
+  std::string why;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("roi_min_views = -1"), std::string::npos) << why;
+  o.roi_min_views = 5;
+  o.roi_max_reach = 0;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("roi_max_reach = 0"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace semrec
