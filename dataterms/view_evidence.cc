@@ -56,10 +56,30 @@ std::vector<int> MapScoreChannels(const std::vector<std::string>& channels,
 
 namespace {
 
-void CheckSize(const FloatImage& map, const Camera& cam, const std::string& source) {
+// A map's shape: the camera's size, at least one channel, as many values as
+// width · height · channels, channel names neither empty nor repeated (what
+// the map readers guarantee of a file; a caller's maps have not been through
+// them).
+void CheckShape(const FloatImage& map, const Camera& cam, const std::string& source) {
   if (map.width != cam.width || map.height != cam.height)
     throw ValueError(fmt::format("{}: map is {}x{} but the view's camera is {}x{}", source,
                                  map.width, map.height, cam.width, cam.height));
+  if (map.channels() <= 0) throw ValueError(fmt::format("{}: the map has no channel names", source));
+  const size_t expected = static_cast<size_t>(map.width) * map.height * map.channels();
+  if (map.data.size() != expected)
+    throw ValueError(fmt::format("{}: the map holds {} values, {}x{}x{} needs {}", source, map.data.size(),
+                                 map.width, map.height, map.channels(), expected));
+  for (size_t c = 0; c < map.channel_names.size(); ++c) {
+    if (map.channel_names[c].empty()) throw ValueError(fmt::format("{}: channel {} has no name", source, c));
+    for (size_t d = 0; d < c; ++d)
+      if (map.channel_names[d] == map.channel_names[c])
+        throw ValueError(fmt::format("{}: channel name '{}' appears twice", source, map.channel_names[c]));
+  }
+}
+
+// No map at all: nothing set (a map with some of its fields set is checked).
+bool Absent(const FloatImage& map) {
+  return map.width == 0 && map.height == 0 && map.data.empty() && map.channel_names.empty();
 }
 
 // A one-channel map's values must be finite and >= 0, as the map readers
@@ -241,8 +261,12 @@ ViewMaps ReadViewMaps(const View& view, const DataTermOptions& options) {
   return maps;
 }
 
-ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const ViewMaps& maps,
-                              const DataTermOptions& options) {
+namespace {
+
+// MakeViewEvidence; with `owned` (the same maps, the caller's to give up) the
+// depth and confidence values are moved rather than copied.
+ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps, ViewMaps* owned,
+                  const DataTermOptions& options) {
   const Camera& cam = dataset.CameraOf(view);
   ViewEvidence ev;
   ev.width = cam.width;
@@ -255,9 +279,13 @@ ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const Vi
     return s.empty() ? fmt::format("view '{}' {} map", view.name, what) : s;
   };
   const std::string depth_source = source(maps.depth_source, "depth");
-  CheckSize(maps.depth, cam, depth_source);
+  CheckShape(maps.depth, cam, depth_source);
   CheckNonNegative(maps.depth, "depth", depth_source);
-  ev.depth = maps.depth.data;
+  if (owned) {
+    ev.depth = std::move(owned->depth.data);
+  } else {
+    ev.depth = maps.depth.data;
+  }
   for (float& d : ev.depth) {
     if (!(d > 0)) {  // 0: no measurement (negatives and NaN were refused above)
       ++ev.stats.missing_depth;
@@ -270,11 +298,15 @@ ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const Vi
     }
   }
 
-  if (options.use_confidence && !maps.confidence.empty()) {
+  if (options.use_confidence && !Absent(maps.confidence)) {
     const std::string confidence_source = source(maps.confidence_source, "confidence");
-    CheckSize(maps.confidence, cam, confidence_source);
+    CheckShape(maps.confidence, cam, confidence_source);
     CheckNonNegative(maps.confidence, "confidence", confidence_source);
-    ev.weight = maps.confidence.data;
+    if (owned) {
+      ev.weight = std::move(owned->confidence.data);
+    } else {
+      ev.weight = maps.confidence.data;
+    }
   } else {
     ev.weight.assign(pixels, 1.0f);
   }
@@ -282,16 +314,28 @@ ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const Vi
   SetNearFreeSpace(options, &ev);
 
   if (options.kind == DataTermKind::kSemantic) {
-    if (maps.scores.empty())
+    if (Absent(maps.scores))
       throw ValueError(fmt::format(
           "view '{}' has no class score map, which the semantic data term needs", view.name));
     const std::string scores_source = source(maps.scores_source, "score");
-    CheckSize(maps.scores, cam, scores_source);
+    CheckShape(maps.scores, cam, scores_source);
     const std::vector<int> channel_map =
         MapScoreChannels(maps.scores.channel_names, dataset.labels, scores_source);
     FillClassCosts(maps.scores, channel_map, ev.num_labels, options, scores_source, &ev);
   }
   return ev;
+}
+
+}  // namespace
+
+ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const ViewMaps& maps,
+                              const DataTermOptions& options) {
+  return Make(dataset, view, maps, nullptr, options);
+}
+
+ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, ViewMaps&& maps,
+                              const DataTermOptions& options) {
+  return Make(dataset, view, maps, &maps, options);
 }
 
 ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,

@@ -78,10 +78,15 @@ struct ViewMaps {
 ViewMaps ReadViewMaps(const View& view, const DataTermOptions& options);
 
 // Turns decoded maps into evidence. Checks what the map readers check (depth
-// and confidence finite and >= 0, scores probabilities) and that every map
-// has the camera's size; throws ValueError naming the map's source and the
-// pixel or the sizes, or the channel that maps to no label.
+// and confidence one channel, finite and >= 0; scores probabilities, their
+// channel names neither empty nor repeated) and that every map has the
+// camera's size and as many values as its size and channels need; throws
+// ValueError naming the map's source and the pixel, the sizes, or the
+// channel. A map with none of its fields set is absent.
 ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const ViewMaps& maps,
+                              const DataTermOptions& options);
+// The same, moving the depth and confidence values out of `maps`.
+ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, ViewMaps&& maps,
                               const DataTermOptions& options);
 
 // MakeViewEvidence(dataset, view, ReadViewMaps(view, options), options).

@@ -87,6 +87,18 @@ TEST(ViewMaps, MemoryGivesTheCostsOfTheFiles) {
             AccumulateUnaries(t.scene.dataset, t.scene.spec, semantic, {}, t.Source()).costs);
 }
 
+TEST(ViewMaps, MovedMapsGiveTheSameEvidence) {
+  ThreeViews t;
+  const View& view = t.scene.dataset.views[2];
+  const ViewEvidence copied = MakeViewEvidence(t.scene.dataset, view, *t.maps[2], DataTermOptions{});
+  ViewMaps owned = *t.maps[2];
+  const ViewEvidence moved = MakeViewEvidence(t.scene.dataset, view, std::move(owned), DataTermOptions{});
+  EXPECT_EQ(copied.depth, moved.depth);
+  EXPECT_EQ(copied.weight, moved.weight);
+  EXPECT_EQ(copied.class_cost, moved.class_cost);
+  EXPECT_EQ(copied.sky_cost, moved.sky_cost);
+}
+
 TEST(ViewMaps, EvidenceCountsWhatTheMapsHold) {
   ThreeViews t;
   const ViewEvidence ev = MakeViewEvidence(t.scene.dataset, t.scene.dataset.views[1], *t.maps[1], DataTermOptions{});
@@ -156,6 +168,37 @@ TEST(ViewMaps, BadMapsNameTheSourceAndTheValue) {
     ViewMaps m = good;
     m.scores.at(4, 4, 1) = -0.1f;
     expect_has(FailureOf(t, m), {"view 'v.png' score map", "pixel (4, 4)", "'ground'"});
+  }
+  // Shapes the readers would never return.
+  {
+    ViewMaps m = good;
+    m.depth.data.resize(10);
+    expect_has(FailureOf(t, m), {"memory depth 0", "holds 10 values", "needs 192"});
+  }
+  {
+    ViewMaps m = good;
+    m.confidence.data.push_back(1.0f);
+    expect_has(FailureOf(t, m), {"view 'v.png' confidence map", "holds 193 values"});
+  }
+  {
+    ViewMaps m = good;
+    m.confidence.data.clear();  // a size but no values is not "no confidence"
+    expect_has(FailureOf(t, m), {"confidence map", "holds 0 values"});
+  }
+  {
+    ViewMaps m = good;
+    m.scores.channel_names.clear();
+    expect_has(FailureOf(t, m), {"view 'v.png' score map", "no channel names"});
+  }
+  {
+    ViewMaps m = good;
+    m.scores.channel_names[3] = "building";
+    expect_has(FailureOf(t, m), {"score map", "'building' appears twice"});
+  }
+  {
+    ViewMaps m = good;
+    m.scores.channel_names[3] = "";
+    expect_has(FailureOf(t, m), {"score map", "channel 3 has no name"});
   }
   const ViewMapSource none = [](int) { return std::shared_ptr<const ViewMaps>(); };
   try {
