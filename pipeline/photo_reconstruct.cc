@@ -145,6 +145,12 @@ bool HasScoreSource(const ScoreOptions& s) {
   return !s.model.empty() || !s.from_labels.empty() || !s.from_scores.empty();
 }
 
+// Relative score sources made absolute (from the current folder).
+void AbsoluteScoreSources(ScoreOptions* s) {
+  for (fs::path* p : {&s->model, &s->from_labels, &s->from_scores, &s->label_map})
+    if (!p->empty() && p->is_relative()) *p = fs::absolute(*p).lexically_normal();
+}
+
 // The files and folders the score options name must exist (IoError naming
 // the option and the path). The network file itself is found through the
 // description (model_dir, $SEMREC_SHARED_DATA) and checked where it is loaded.
@@ -261,11 +267,13 @@ ReconstructInput DetectReconstructInput(const fs::path& path) {
 PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options) {
   PhotoReconstructOptions o = options;
   // The scores stage records its sources, and a later `semrec reconstruct WS`
-  // from another folder reuses them: sources given now are made absolute.
-  // Recorded ones are taken as recorded, so that continuing a workspace whose
-  // sources an earlier version recorded relative is not a change of options.
-  for (fs::path* p : {&o.scores.model, &o.scores.from_labels, &o.scores.from_scores, &o.scores.label_map})
-    if (!p->empty() && p->is_relative()) *p = fs::absolute(*p).lexically_normal();
+  // from another folder reuses them: sources given now are made absolute, and
+  // must exist before anything runs. Recorded ones are taken as recorded, so
+  // that continuing a workspace whose sources an earlier version recorded
+  // relative is not a change of options (and they need not exist while the
+  // scores stage is not run again).
+  AbsoluteScoreSources(&o.scores);
+  if (HasScoreSource(o.scores)) CheckScoreSourcesExist(o.scores);
   const bool existing = PhotoWorkspace::IsWorkspace(o.workspace);
   if (existing && !HasScoreSource(o.scores)) {
     // Continuing without naming the scores again: keep the ones it was made with.
@@ -401,12 +409,15 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     seconds["scores"] = "cached";
   } else {
     CheckCancel(o.cancel_flag, "scores");
-    // A source that is not there fails before the finished stages are
-    // forgotten: the workspace stays as it was.
-    CheckScoreSourcesExist(o.scores);
+    // A recorded source that is no longer there fails before the stage's
+    // records are forgotten. Recorded relative ones are resolved from this
+    // folder now, and recorded absolute.
+    ScoreOptions scores = o.scores;
+    AbsoluteScoreSources(&scores);
+    CheckScoreSourcesExist(scores);
+    const json run_sig = ScoresSignature(scores);
     const bool changed = ws.Stages().contains("scores");
     ws.ForgetFrom("scores");
-    ScoreOptions scores = o.scores;
     scores.overwrite = scores.overwrite || changed;
     const auto start = std::chrono::steady_clock::now();
     const Dataset d = ReadSemrecDataset(ws.dataset_dir());
@@ -416,7 +427,7 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     SEMREC_LOG_INFO("class scores: {} computed, {} kept ({})", s.computed, s.skipped,
                     s.network.empty() ? "imported" : s.network.string());
     seconds["scores"] = Since(start);
-    ws.MarkStageDone("scores", scores_sig, seconds["scores"].get<double>());
+    ws.MarkStageDone("scores", run_sig, seconds["scores"].get<double>());
   }
 
   // The dataset as depth and scores left it; the fill writes only WS/filled.

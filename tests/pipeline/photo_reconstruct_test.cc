@@ -373,6 +373,16 @@ TEST(PhotoReconstruct, SourcesRecordedRelativeByAnEarlierVersionAreNoChange) {
   fs::current_path(cwd);
   EXPECT_EQ(second.stage_seconds["scores"], "cached") << second.stage_seconds.dump();
   EXPECT_EQ(second.stage_seconds["fusion"], "cached") << second.stage_seconds.dump();
+  // When the stage runs again (new depth maps), the relative source is taken
+  // from the current folder and recorded absolute from then on.
+  fs::current_path(dir.path());
+  again.stereo.num_planes = 24;
+  PhotoReconstructResult third;
+  EXPECT_NO_THROW(third = ReconstructPhotos(again));
+  fs::current_path(cwd);
+  EXPECT_TRUE(third.stage_seconds["scores"].is_number()) << third.stage_seconds.dump();
+  const nlohmann::json sig = PhotoWorkspace::Open(o.workspace).Stages()["scores"]["signature"];
+  EXPECT_EQ(fs::path(sig["from_labels"].get<std::string>()), (dir / "labels").lexically_normal()) << sig.dump();
 }
 
 TEST(PhotoReconstruct, AMissingScoreSourceFailsBeforeAnyStageIsForgotten) {
@@ -384,6 +394,7 @@ TEST(PhotoReconstruct, AMissingScoreSourceFailsBeforeAnyStageIsForgotten) {
   ASSERT_TRUE(before.contains("scores") && before.contains("fusion")) << before.dump();
   PhotoReconstructOptions again = o;
   again.scores.from_labels = dir / "no-such-labels";
+  again.stereo.num_planes = 24;  // the depth maps would be made again first
   try {
     ReconstructPhotos(again);
     FAIL();
