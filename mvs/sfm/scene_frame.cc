@@ -164,6 +164,20 @@ nlohmann::json SceneFrame::ToJson() const {
   return j;
 }
 
+namespace {
+
+// The box [lo, hi] grown by the margin, and down to z = −margin when the
+// ground is at the origin.
+Eigen::AlignedBox3d Grow(Eigen::Vector3d lo, Eigen::Vector3d hi, const SceneFrameOptions& o, bool ground_at_origin) {
+  const Eigen::Vector3d margin = o.roi_margin * (hi - lo);
+  lo -= margin;
+  hi += margin;
+  if (ground_at_origin) lo.z() = std::min(lo.z(), -margin.z());
+  return Eigen::AlignedBox3d(lo, hi);
+}
+
+}  // namespace
+
 Eigen::AlignedBox3d RegionOfInterest(const std::vector<Eigen::Vector3d>& aligned, const SceneFrameOptions& o,
                                      bool ground_at_origin) {
   if (!o.roi.isEmpty()) return o.roi;
@@ -173,11 +187,7 @@ Eigen::AlignedBox3d RegionOfInterest(const std::vector<Eigen::Vector3d>& aligned
     lo[a] = Percentile(Axis(aligned, a), o.roi_percentile);
     hi[a] = Percentile(Axis(aligned, a), 100.0 - o.roi_percentile);
   }
-  const Eigen::Vector3d margin = o.roi_margin * (hi - lo);
-  lo -= margin;
-  hi += margin;
-  if (ground_at_origin) lo.z() = std::min(lo.z(), -margin.z());
-  return Eigen::AlignedBox3d(lo, hi);
+  return Grow(lo, hi, o, ground_at_origin);
 }
 
 Eigen::AlignedBox3d RegionOfInterest(const Dataset& dataset, const Rigid3d& aligned_from_input,
@@ -204,17 +214,29 @@ Eigen::AlignedBox3d RegionOfInterest(const Dataset& dataset, const Rigid3d& alig
     const double reach = o.roi_max_reach * Percentile(distances, 50.0);
     const Eigen::AlignedBox3d bound(cameras.min() - Eigen::Vector3d::Constant(reach),
                                     cameras.max() + Eigen::Vector3d::Constant(reach));
+    std::vector<std::uint32_t> ids;
     for (const SparsePoint& p : dataset.points) {
       if (!p.xyz.allFinite() || static_cast<int>(p.track.size()) < o.roi_min_views) continue;
+      // Views, not observations: distinct images that are views of the dataset.
+      ids.clear();
+      for (const TrackElement& e : p.track)
+        if (centre.count(e.image_id)) ids.push_back(e.image_id);
+      std::sort(ids.begin(), ids.end());
+      if (std::unique(ids.begin(), ids.end()) - ids.begin() < o.roi_min_views) continue;
       const Eigen::Vector3d x = aligned_from_input * p.xyz;
       if (bound.contains(x)) seen.push_back(x);
     }
   }
   constexpr std::size_t kMinRegionPoints = 20;
   if (seen.size() < kMinRegionPoints) return RegionOfInterest(all, o, ground_at_origin);
-  SceneFrameOptions whole = o;
-  whole.roi_percentile = 0;
-  return RegionOfInterest(seen, whole, ground_at_origin);
+  Eigen::AlignedBox3d extent;
+  for (const Eigen::Vector3d& x : seen) extent.extend(x);
+  Eigen::Vector3d lo = extent.min();
+  // Below a ground plane nothing is seen: the points there are reflections
+  // and mismatches, so the floor keeps the percentile rule (terrain that
+  // falls away below the plane still counts when that many points show it).
+  if (ground_at_origin) lo.z() = Percentile(Axis(seen, 2), o.roi_percentile);
+  return Grow(lo, extent.max(), o, ground_at_origin);
 }
 
 SceneFrame EstimateSceneFrame(const Dataset& dataset, const SceneFrameOptions& o) {

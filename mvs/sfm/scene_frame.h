@@ -14,7 +14,9 @@
 // outliers are; long ones reach the far end of a street and the tops of its
 // facades, which percentiles cut away), kept within `roi_max_reach` median
 // observation distances of the cameras (far hills seen by every view do not
-// stretch the grid); without tracks, or with fewer than 20 such points, the
+// stretch the grid), its floor the `roi_percentile` percentile of their
+// heights when a ground plane was found (below it, points are reflections and
+// mismatches); without tracks, or with fewer than 20 such points, the
 // `roi_percentile` and 100 − `roi_percentile` percentiles of all points per
 // axis. Then grown by `roi_margin` of the box size on every side (and down to
 // below the ground plane when one was found).

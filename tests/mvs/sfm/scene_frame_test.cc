@@ -331,12 +331,27 @@ TEST(SceneFrame, TrackedPointsBoundTheRegionByTheirWholeExtent) {
   }
   // Outliers of short tracks, far off on every side (1.4 % of the points).
   for (int k = 0; k < 6; ++k) t.Add({k % 2 ? 60.0 : -60.0, 5.0 + k, k % 3 ? 30.0 : -30.0}, 2);
+  // Long tracks that are few views: one image five times, or images that are no view here.
+  t.Add({20, 20, 20}, 1);
+  t.dataset.points.back().track.assign(5, {1, 0});
+  t.Add({-20, -5, -20}, 2);
+  for (std::uint32_t id = 50; id < 55; ++id) t.dataset.points.back().track.push_back({id, 0});
   SceneFrameOptions o;
   const Eigen::AlignedBox3d roi = RegionOfInterest(t.dataset, Rigid3d(), o, false);
   const Eigen::AlignedBox3d expected = Grown(tracked, o.roi_margin);
   EXPECT_LT((roi.min() - expected.min()).norm(), 1e-9) << roi.min().transpose();
   EXPECT_LT((roi.max() - expected.max()).norm(), 1e-9) << roi.max().transpose();
   EXPECT_GT(roi.max().y(), 40.0);  // the tail is in
+
+  // Reflections under a ground plane, seen by many views: the extent keeps
+  // them, the floor above a ground plane does not.
+  TrackScene below = t;
+  for (int k = 0; k < 5; ++k) below.Add({0.3 * k, 6.0, -3.0 - 0.1 * k}, 7);
+  EXPECT_LT(RegionOfInterest(below.dataset, Rigid3d(), o, false).min().z(), -3.4);
+  const Eigen::AlignedBox3d grounded = RegionOfInterest(below.dataset, Rigid3d(), o, true);
+  EXPECT_GT(grounded.min().z(), -1.5) << grounded.min().transpose();
+  EXPECT_LT(grounded.min().z(), 0.0);  // the ground itself stays inside
+  EXPECT_LT((grounded.max() - RegionOfInterest(below.dataset, Rigid3d(), o, false).max()).norm(), 1.0);
 
   // Off: the percentiles of all points cut the tail (and trim the outliers).
   SceneFrameOptions off = o;
