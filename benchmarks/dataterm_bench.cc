@@ -10,12 +10,12 @@
 // EXR files in the timed loop, as `semrec reconstruct` does, and on maps
 // decoded beforehand (the `_mem` variants, a ViewMapSource), which times the
 // accumulation alone. Open3D is not a dependency of semrec: when CMake finds
-// it (Debian's libopen3d-dev, optional, benchmarks only), BM_Open3dTsdf
+// it (Debian's libopen3d-dev, optional, benchmarks only), BM_Open3d/Tsdf
 // integrates the same frames with Open3D's ScalableTSDFVolume::Integrate, its
 // depth maps read from the same EXR files in the timed loop, and
-// BM_Open3dTsdfInMemory on images made beforehand; each reports semrec's
-// speed-up over Open3D in the same setting (semrec_tsdf_x, semrec_semantic_x:
-// Open3D's time / semrec's, one run each).
+// BM_Open3d/TsdfInMemory on images made beforehand. benchmarks/open3d-ratio
+// prints semrec's speed-up over Open3D in each setting (Open3D's median time
+// over semrec's, each side in processes of its own).
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
@@ -37,8 +37,6 @@
 #include "engine/synth/synth.h"
 
 #ifdef SEMREC_HAVE_OPEN3D
-#include <chrono>
-
 #include <open3d/camera/PinholeCameraIntrinsic.h>
 #include <open3d/geometry/Image.h>
 #include <open3d/geometry/RGBDImage.h>
@@ -58,6 +56,13 @@ const Dataset& DemoDataset() {
       dir = env;
     } else {
       dir = fs::temp_directory_path() / ("semrec-dataterm-bench-" + std::to_string(::getpid()));
+      static const struct Cleanup {  // the rendered frames go when the program ends
+        fs::path dir;
+        ~Cleanup() {
+          std::error_code ec;
+          fs::remove_all(dir, ec);
+        }
+      } cleanup{dir};
       SynthOptions options;
       options.out_dir = dir;
       RunSynth(options);
@@ -231,37 +236,19 @@ void IntegrateWithOpen3d(const Dataset& dataset, double voxel_m, const std::vect
   benchmark::DoNotOptimize(volume.volume_units_.size());
 }
 
-template <typename Fn>
-double SecondsOf(Fn&& fn) {
-  const auto t0 = std::chrono::steady_clock::now();
-  fn();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Open3D, then semrec's TSDF and semantic terms, once each after the timed
-// loop, in the same setting: from the EXR files, or all from memory.
+// Open3D alone, from the EXR files or from images made beforehand. semrec's
+// terms are not timed in the same process: on two cores TBB's and OpenMP's
+// idle threads spin against each other, which made Open3D's time vary by 2-3x
+// depending on what ran before it (25 Dec). benchmarks/open3d-ratio runs each
+// side in processes of its own, interleaved, and prints the ratios.
 void BM_Open3d(benchmark::State& state, bool in_memory) {
   const Dataset& dataset = DemoDataset();
   const double voxel_m = state.range(0) / 100.0;
-  const GridSpec spec = GridFor(dataset, voxel_m);
   std::vector<Open3dFrame> frames;
-  ViewMapSource maps;
-  if (in_memory) {
+  if (in_memory)
     for (size_t v = 0; v < dataset.views.size(); ++v)
       frames.push_back(Open3dFrameOf(dataset, dataset.views[v], DemoMaps()[v]->depth));
-    maps = InMemory();
-  }
   for (auto _ : state) IntegrateWithOpen3d(dataset, voxel_m, frames);
-  const double open3d_s = SecondsOf([&] { IntegrateWithOpen3d(dataset, voxel_m, frames); });
-  DataTermOptions tsdf;
-  tsdf.kind = DataTermKind::kTsdf;
-  const double tsdf_s =
-      SecondsOf([&] { benchmark::DoNotOptimize(IntegrateTsdf(dataset, spec, tsdf, {}, maps)); });
-  DataTermOptions semantic;
-  const double semantic_s =
-      SecondsOf([&] { benchmark::DoNotOptimize(AccumulateUnaries(dataset, spec, semantic, {}, maps)); });
-  state.counters["semrec_tsdf_x"] = open3d_s / tsdf_s;
-  state.counters["semrec_semantic_x"] = open3d_s / semantic_s;
   ReportRays(state, dataset);  // semrec's voxel-view pairs are not Open3D's work
 }
 BENCHMARK_CAPTURE(BM_Open3d, Tsdf, false)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->UseRealTime();
