@@ -39,6 +39,11 @@
 
 namespace semrec {
 
+// The version of the region rule below; raised whenever RegionOfInterest
+// gives other boxes for the same options, so that a photo workspace computes
+// its region again (1: percentiles of all points; 2: the points' tracks).
+inline constexpr int kRegionRuleVersion = 2;
+
 struct SceneFrameOptions {
   // Up direction in the input world frame; set = skip the estimate.
   std::optional<Eigen::Vector3d> up;

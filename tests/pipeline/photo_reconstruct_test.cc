@@ -289,10 +289,19 @@ TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
     ASSERT_TRUE(sig["scene"].contains("roi_min_views")) << sig.dump();
     sig["scene"].erase("roi_min_views");
     sig["scene"].erase("roi_max_reach");
+    sig["scene"].erase("roi_rule");
     ws.MarkStageDone("dataset", sig, 0.0);
     const PhotoReconstructResult older = ReconstructPhotos(o);
     EXPECT_EQ(older.stage_seconds["depth"], "cached") << older.stage_seconds.dump();
     EXPECT_TRUE(ReadSemrecDataset(dataset_dir).roi.isApprox(small));
+    // An older rule version alone: the region is computed again, the fusion runs again.
+    nlohmann::json now = ws.Stages()["dataset"]["signature"];
+    EXPECT_EQ(now["scene"]["roi_rule"], kRegionRuleVersion) << now.dump();
+    now["scene"]["roi_rule"] = kRegionRuleVersion - 1;
+    ws.MarkStageDone("dataset", now, 0.0);
+    const PhotoReconstructResult rule = ReconstructPhotos(o);
+    EXPECT_EQ(rule.stage_seconds["depth"], "cached") << rule.stage_seconds.dump();
+    EXPECT_TRUE(rule.stage_seconds["fusion"].is_number()) << rule.stage_seconds.dump();
   }
 
   o.scene.roi = Eigen::AlignedBox3d();  // back to the estimate: no points, so the depth maps' region again
