@@ -49,20 +49,22 @@ json RoiJson(const Eigen::AlignedBox3d& roi) {
 }
 
 json SceneSignature(const SceneFrameOptions& s) {
-  return {{"up", s.up ? Vec(*s.up) : json(nullptr)},
-          {"align_up", s.align_up},
-          {"ground_max_tilt_deg", s.ground_max_tilt_deg},
-          {"ground_inlier_share", s.ground_inlier_share},
-          {"min_ground_support", s.min_ground_support},
-          {"ransac_iterations", s.ransac_iterations},
-          {"roi", RoiJson(s.roi)},
-          {"roi_percentile", s.roi_percentile},
-          {"roi_min_views", s.roi_min_views},
-          {"roi_rule", kRegionRuleVersion},
-          {"roi_max_reach", s.roi_max_reach},
-          {"roi_margin", s.roi_margin},
-          {"scale_m_per_unit", s.scale_m_per_unit},
-          {"camera_height_m", s.camera_height_m}};
+  json j = {{"up", s.up ? Vec(*s.up) : json(nullptr)},
+            {"align_up", s.align_up},
+            {"ground_max_tilt_deg", s.ground_max_tilt_deg},
+            {"ground_inlier_share", s.ground_inlier_share},
+            {"min_ground_support", s.min_ground_support},
+            {"ransac_iterations", s.ransac_iterations},
+            {"roi", RoiJson(s.roi)},
+            {"roi_percentile", s.roi_percentile},
+            {"roi_min_views", s.roi_min_views},
+            {"roi_max_reach", s.roi_max_reach},
+            {"roi_margin", s.roi_margin},
+            {"scale_m_per_unit", s.scale_m_per_unit},
+            {"camera_height_m", s.camera_height_m}};
+  // The rule's version matters only when the rule gives the region.
+  if (s.roi.isEmpty()) j["roi_rule"] = kRegionRuleVersion;
+  return j;
 }
 
 // The options of SceneSignature that only move the region of interest.
@@ -164,6 +166,16 @@ void CheckScoreSourcesExist(const ScoreOptions& s) {
   for (const auto& [field, path] : sources)
     if (!path->empty() && !fs::exists(*path, ec))
       throw IoError(*path, fmt::format("{} does not exist (from the command line, or recorded in the workspace)", field));
+}
+
+// Before a stage that forgets the scores' record runs: the scores will run
+// again, so their sources (recorded ones too, resolved from this folder)
+// must exist, or the run fails before it has forgotten or redone anything.
+void CheckScoresCanRun(const ScoreOptions& s) {
+  if (!HasScoreSource(s)) return;
+  ScoreOptions resolved = s;
+  AbsoluteScoreSources(&resolved);
+  CheckScoreSourcesExist(resolved);
 }
 
 // The posed, undistorted views: COLMAP's SfM result, or the given model
@@ -275,17 +287,18 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
   // relative is not a change of options (and they need not exist while the
   // scores stage is not run again).
   AbsoluteScoreSources(&o.scores);
-  if (HasScoreSource(o.scores)) CheckScoreSourcesExist(o.scores);
+  CheckScoreSourcesExist(o.scores);
   const bool existing = PhotoWorkspace::IsWorkspace(o.workspace);
   if (existing && !HasScoreSource(o.scores)) {
-    // Continuing without naming the scores again: keep the ones it was made with.
+    // Continuing without naming the scores again: keep the ones it was made
+    // with (a label map given now replaces the recorded one).
     const json stages = PhotoWorkspace::Open(o.workspace).Stages();
     if (stages.contains("scores")) {
       const json& sig = stages["scores"]["signature"];
       o.scores.model = sig.value("model", "");
       o.scores.from_labels = sig.value("from_labels", "");
       o.scores.from_scores = sig.value("from_scores", "");
-      o.scores.label_map = sig.value("label_map", "");
+      if (o.scores.label_map.empty()) o.scores.label_map = sig.value("label_map", "");
       o.scores.label_confidence = sig.value("label_confidence", o.scores.label_confidence);
       o.scores.half_float = sig.value("half_float", o.scores.half_float);
     }
@@ -355,6 +368,7 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     ws.MarkStageDone("dataset", dataset_sig, seconds["dataset"].get<double>());
   } else {
     CheckCancel(o.cancel_flag, "poses");
+    CheckScoresCanRun(o.scores);
     ws.ForgetFrom("poses");
     auto start = std::chrono::steady_clock::now();
     Dataset posed = LoadPoses(o, ws);
@@ -376,6 +390,7 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     seconds["depth"] = "cached";
   } else {
     CheckCancel(o.cancel_flag, "depth");
+    CheckScoresCanRun(o.scores);
     const bool changed = ws.Stages().contains("depth");
     ws.ForgetFrom("depth");
     PlaneSweepOptions stereo = o.stereo;

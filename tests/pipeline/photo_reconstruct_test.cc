@@ -289,19 +289,12 @@ TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
     ASSERT_TRUE(sig["scene"].contains("roi_min_views")) << sig.dump();
     sig["scene"].erase("roi_min_views");
     sig["scene"].erase("roi_max_reach");
-    sig["scene"].erase("roi_rule");
     ws.MarkStageDone("dataset", sig, 0.0);
     const PhotoReconstructResult older = ReconstructPhotos(o);
     EXPECT_EQ(older.stage_seconds["depth"], "cached") << older.stage_seconds.dump();
     EXPECT_TRUE(ReadSemrecDataset(dataset_dir).roi.isApprox(small));
-    // An older rule version alone: the region is computed again, the fusion runs again.
-    nlohmann::json now = ws.Stages()["dataset"]["signature"];
-    EXPECT_EQ(now["scene"]["roi_rule"], kRegionRuleVersion) << now.dump();
-    now["scene"]["roi_rule"] = kRegionRuleVersion - 1;
-    ws.MarkStageDone("dataset", now, 0.0);
-    const PhotoReconstructResult rule = ReconstructPhotos(o);
-    EXPECT_EQ(rule.stage_seconds["depth"], "cached") << rule.stage_seconds.dump();
-    EXPECT_TRUE(rule.stage_seconds["fusion"].is_number()) << rule.stage_seconds.dump();
+    // A given region does not depend on the rule: no version in the signature.
+    EXPECT_FALSE(ws.Stages()["dataset"]["signature"]["scene"].contains("roi_rule"));
   }
 
   o.scene.roi = Eigen::AlignedBox3d();  // back to the estimate: no points, so the depth maps' region again
@@ -310,6 +303,18 @@ TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
   const Eigen::AlignedBox3d again = ReadSemrecDataset(dataset_dir).roi;
   EXPECT_LT((again.min() - from_maps.min()).norm(), 1e-9);
   EXPECT_LT((again.max() - from_maps.max()).norm(), 1e-9);
+  // An older version of the region rule alone: the region is computed
+  // again and only the fusion runs again.
+  {
+    PhotoWorkspace ws = PhotoWorkspace::Open(o.workspace);
+    nlohmann::json sig = ws.Stages()["dataset"]["signature"];
+    ASSERT_EQ(sig["scene"]["roi_rule"], kRegionRuleVersion) << sig.dump();
+    sig["scene"]["roi_rule"] = kRegionRuleVersion - 1;
+    ws.MarkStageDone("dataset", sig, 0.0);
+    const PhotoReconstructResult rule = ReconstructPhotos(o);
+    EXPECT_EQ(rule.stage_seconds["depth"], "cached") << rule.stage_seconds.dump();
+    EXPECT_TRUE(rule.stage_seconds["fusion"].is_number()) << rule.stage_seconds.dump();
+  }
 
   // With the ground sweep on, a region given now bounds the sweep's heights
   // (the views see no sparse points), as it would in a fresh workspace.
@@ -410,6 +415,33 @@ TEST(PhotoReconstruct, AMissingScoreSourceFailsBeforeAnyStageIsForgotten) {
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("no-such-labels"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("scores.from_labels"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(PhotoWorkspace::Open(o.workspace).Stages(), before);
+}
+
+TEST(PhotoReconstruct, AMissingRecordedSourceFailsBeforeTheDepthMapsAreRedone) {
+  testing::ScratchDir dir;
+  PhotoReconstructOptions o = PlaneViewsOptions(dir.path());
+  fs::copy(dir / "labels", dir / "moved-labels", fs::copy_options::recursive);
+  o.scores.from_labels = dir / "moved-labels";
+  ReconstructPhotos(o);
+  fs::remove_all(dir / "moved-labels");  // the recorded source is gone
+  const nlohmann::json before = PhotoWorkspace::Open(o.workspace).Stages();
+  PhotoReconstructOptions again = o;
+  again.scores = ScoreOptions{};  // continuing with the recorded sources
+  again.stereo.num_planes = 24;   // the depth maps would be made again first
+  EXPECT_THROW(ReconstructPhotos(again), IoError);
+  EXPECT_EQ(PhotoWorkspace::Open(o.workspace).Stages(), before);
+  // A label map given alone is the user's, checked like any given source
+  // (it was silently replaced by the recorded one).
+  PhotoReconstructOptions map_only = o;
+  map_only.scores = ScoreOptions{};
+  map_only.scores.label_map = dir / "no-such-map.json";
+  try {
+    ReconstructPhotos(map_only);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("scores.label_map"), std::string::npos) << e.what();
   }
   EXPECT_EQ(PhotoWorkspace::Open(o.workspace).Stages(), before);
 }
