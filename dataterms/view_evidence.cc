@@ -278,14 +278,16 @@ ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps
   auto source = [&](const std::string& s, const char* what) {
     return s.empty() ? fmt::format("view '{}' {} map", view.name, what) : s;
   };
-  const std::string depth_source = source(maps.depth_source, "depth");
-  CheckShape(maps.depth, cam, depth_source);
-  CheckNonNegative(maps.depth, "depth", depth_source);
-  if (owned) {
-    ev.depth = std::move(owned->depth.data);
-  } else {
-    ev.depth = maps.depth.data;
-  }
+  // A one-channel map's values once its shape and values pass, moved out of
+  // `owned` when the caller gave them up.
+  auto values = [&](const FloatImage& map, FloatImage* mine, const char* what, const std::string& named) {
+    const std::string where = source(named, what);
+    CheckShape(map, cam, where);
+    CheckNonNegative(map, what, where);
+    if (mine) return std::vector<float>(std::move(mine->data));
+    return map.data;
+  };
+  ev.depth = values(maps.depth, owned ? &owned->depth : nullptr, "depth", maps.depth_source);
   for (float& d : ev.depth) {
     if (!(d > 0)) {  // 0: no measurement (negatives and NaN were refused above)
       ++ev.stats.missing_depth;
@@ -299,14 +301,8 @@ ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps
   }
 
   if (options.use_confidence && !Absent(maps.confidence)) {
-    const std::string confidence_source = source(maps.confidence_source, "confidence");
-    CheckShape(maps.confidence, cam, confidence_source);
-    CheckNonNegative(maps.confidence, "confidence", confidence_source);
-    if (owned) {
-      ev.weight = std::move(owned->confidence.data);
-    } else {
-      ev.weight = maps.confidence.data;
-    }
+    ev.weight = values(maps.confidence, owned ? &owned->confidence : nullptr, "confidence",
+                       maps.confidence_source);
   } else {
     ev.weight.assign(pixels, 1.0f);
   }

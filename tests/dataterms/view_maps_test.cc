@@ -93,6 +93,9 @@ TEST(ViewMaps, MovedMapsGiveTheSameEvidence) {
   const ViewEvidence copied = MakeViewEvidence(t.scene.dataset, view, *t.maps[2], DataTermOptions{});
   ViewMaps owned = *t.maps[2];
   const ViewEvidence moved = MakeViewEvidence(t.scene.dataset, view, std::move(owned), DataTermOptions{});
+  EXPECT_TRUE(owned.depth.data.empty());       // moved out, not copied
+  EXPECT_TRUE(owned.confidence.data.empty());
+  EXPECT_FALSE(owned.scores.data.empty());     // the scores are only read
   EXPECT_EQ(copied.depth, moved.depth);
   EXPECT_EQ(copied.weight, moved.weight);
   EXPECT_EQ(copied.class_cost, moved.class_cost);
