@@ -56,46 +56,16 @@ std::vector<int> MapScoreChannels(const std::vector<std::string>& channels,
 
 namespace {
 
-// A map's shape: the camera's size, at least one channel, as many values as
-// width · height · channels, channel names neither empty nor repeated (what
-// the map readers guarantee of a file; a caller's maps have not been through
-// them).
-void CheckShape(const FloatImage& map, const Camera& cam, const std::string& source) {
+// A map of another size than the view's camera.
+void CheckSize(const FloatImage& map, const Camera& cam, const std::string& source) {
   if (map.width != cam.width || map.height != cam.height)
     throw ValueError(fmt::format("{}: map is {}x{} but the view's camera is {}x{}", source,
                                  map.width, map.height, cam.width, cam.height));
-  if (map.channels() <= 0) throw ValueError(fmt::format("{}: the map has no channel names", source));
-  const size_t expected = static_cast<size_t>(map.width) * map.height * map.channels();
-  if (map.data.size() != expected)
-    throw ValueError(fmt::format("{}: the map holds {} values, {}x{}x{} needs {}", source, map.data.size(),
-                                 map.width, map.height, map.channels(), expected));
-  for (size_t c = 0; c < map.channel_names.size(); ++c) {
-    if (map.channel_names[c].empty()) throw ValueError(fmt::format("{}: channel {} has no name", source, c));
-    for (size_t d = 0; d < c; ++d)
-      if (map.channel_names[d] == map.channel_names[c])
-        throw ValueError(fmt::format("{}: channel name '{}' appears twice", source, map.channel_names[c]));
-  }
 }
 
 // No map at all: nothing set (a map with some of its fields set is checked).
 bool Absent(const FloatImage& map) {
   return map.width == 0 && map.height == 0 && map.data.empty() && map.channel_names.empty();
-}
-
-// A one-channel map's values must be finite and >= 0, as the map readers
-// require (a caller's maps have not been through them): one flag over the
-// map, the message from a second look.
-void CheckNonNegative(const FloatImage& map, const char* what, const std::string& source) {
-  if (map.channels() != 1)
-    throw ValueError(fmt::format("{}: a {} map has one channel, not {}", source, what, map.channels()));
-  int bad = 0;  // an int, not a bool, so that the loop vectorises
-  for (const float v : map.data)
-    bad |= static_cast<int>(!(v >= 0.0f)) | static_cast<int>(!(v <= std::numeric_limits<float>::max()));
-  if (bad == 0) return;
-  for (size_t i = 0; i < map.data.size(); ++i)
-    if (!(std::isfinite(map.data[i]) && map.data[i] >= 0))
-      throw ValueError(fmt::format("{}: {} at pixel ({}, {}) is {}; it must be finite and >= 0", source,
-                                   what, i % map.width, i / map.width, map.data[i]));
 }
 
 // −ln q for q in (0, 1] (float; finite q > 0 only): q = m·2^e with m in
@@ -264,8 +234,9 @@ ViewMaps ReadViewMaps(const View& view, const DataTermOptions& options) {
 namespace {
 
 // MakeViewEvidence; with `owned` (the same maps, the caller's to give up) the
-// depth and confidence values are moved rather than copied.
-ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps, ViewMaps* owned,
+// depth and confidence values are moved rather than copied. `read` maps come
+// from the map readers, which checked their shape and values already.
+ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps, ViewMaps* owned, bool read,
                   const DataTermOptions& options) {
   const Camera& cam = dataset.CameraOf(view);
   ViewEvidence ev;
@@ -278,16 +249,18 @@ ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps
   auto source = [&](const std::string& s, const char* what) {
     return s.empty() ? fmt::format("view '{}' {} map", view.name, what) : s;
   };
-  // A one-channel map's values once its shape and values pass, moved out of
+  // A one-channel map's values once it passes the checks, moved out of
   // `owned` when the caller gave them up.
-  auto values = [&](const FloatImage& map, FloatImage* mine, const char* what, const std::string& named) {
+  using Check = void (*)(const FloatImage&, const std::string&);
+  auto values = [&](const FloatImage& map, FloatImage* mine, const char* what, const std::string& named,
+                    Check check) {
     const std::string where = source(named, what);
-    CheckShape(map, cam, where);
-    CheckNonNegative(map, what, where);
+    if (!read) check(map, where);
+    CheckSize(map, cam, where);
     if (mine) return std::vector<float>(std::move(mine->data));
     return map.data;
   };
-  ev.depth = values(maps.depth, owned ? &owned->depth : nullptr, "depth", maps.depth_source);
+  ev.depth = values(maps.depth, owned ? &owned->depth : nullptr, "depth", maps.depth_source, CheckDepthMap);
   for (float& d : ev.depth) {
     if (!(d > 0)) {  // 0: no measurement (negatives and NaN were refused above)
       ++ev.stats.missing_depth;
@@ -302,7 +275,7 @@ ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps
 
   if (options.use_confidence && !Absent(maps.confidence)) {
     ev.weight = values(maps.confidence, owned ? &owned->confidence : nullptr, "confidence",
-                       maps.confidence_source);
+                       maps.confidence_source, CheckConfidenceMap);
   } else {
     ev.weight.assign(pixels, 1.0f);
   }
@@ -314,7 +287,8 @@ ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps
       throw ValueError(fmt::format(
           "view '{}' has no class score map, which the semantic data term needs", view.name));
     const std::string scores_source = source(maps.scores_source, "score");
-    CheckShape(maps.scores, cam, scores_source);
+    if (!read) CheckScoreMap(maps.scores, scores_source);
+    CheckSize(maps.scores, cam, scores_source);
     const std::vector<int> channel_map =
         MapScoreChannels(maps.scores.channel_names, dataset.labels, scores_source);
     FillClassCosts(maps.scores, channel_map, ev.num_labels, options, scores_source, &ev);
@@ -326,17 +300,18 @@ ViewEvidence Make(const Dataset& dataset, const View& view, const ViewMaps& maps
 
 ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, const ViewMaps& maps,
                               const DataTermOptions& options) {
-  return Make(dataset, view, maps, nullptr, options);
+  return Make(dataset, view, maps, nullptr, false, options);
 }
 
 ViewEvidence MakeViewEvidence(const Dataset& dataset, const View& view, ViewMaps&& maps,
                               const DataTermOptions& options) {
-  return Make(dataset, view, maps, &maps, options);
+  return Make(dataset, view, maps, &maps, false, options);
 }
 
 ViewEvidence PrepareViewEvidence(const Dataset& dataset, const View& view,
                                  const DataTermOptions& options) {
-  return MakeViewEvidence(dataset, view, ReadViewMaps(view, options), options);
+  ViewMaps maps = ReadViewMaps(view, options);
+  return Make(dataset, view, maps, &maps, true, options);
 }
 
 ViewEvidence EvidenceOf(const Dataset& dataset, int vi, const DataTermOptions& options,

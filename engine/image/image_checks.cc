@@ -9,11 +9,11 @@
 
 namespace semrec::image_detail {
 
-void CheckWritableImage(const std::filesystem::path& path, const FloatImage& image) {
+void CheckImageShape(const std::filesystem::path& path, const FloatImage& image) {
   const std::string p = path.string();
   if (image.width <= 0 || image.height <= 0 || image.channels() <= 0)
-    throw ValueError(fmt::format("{}: cannot write an empty image ({}x{}, {} channels)", p,
-                                 image.width, image.height, image.channels()));
+    throw ValueError(fmt::format("{}: empty image ({}x{}, {} channels)", p, image.width, image.height,
+                                 image.channels()));
   const size_t expected = static_cast<size_t>(image.width) * static_cast<size_t>(image.height) *
                           static_cast<size_t>(image.channels());
   if (image.data.size() != expected)
@@ -26,6 +26,13 @@ void CheckWritableImage(const std::filesystem::path& path, const FloatImage& ima
     if (!seen.insert(name).second)
       throw ValueError(fmt::format("{}: duplicate channel name '{}'", p, name));
   }
+}
+
+void CheckWritableImage(const std::filesystem::path& path, const FloatImage& image) {
+  if (image.width <= 0 || image.height <= 0 || image.channels() <= 0)
+    throw ValueError(fmt::format("{}: cannot write an empty image ({}x{}, {} channels)", path.string(),
+                                 image.width, image.height, image.channels()));
+  CheckImageShape(path, image);
 }
 
 void CheckWritableLabels(const std::filesystem::path& path, const LabelImage& labels) {

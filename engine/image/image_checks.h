@@ -23,6 +23,9 @@ constexpr std::uint64_t kMaxValues = std::uint64_t{1} << 30;
 
 // ValueError unless width, height, channels > 0, data.size() matches, and the
 // channel names are non-empty and distinct.
+void CheckImageShape(const std::filesystem::path& path, const FloatImage& image);
+
+// CheckImageShape, with "cannot write" for an empty image.
 void CheckWritableImage(const std::filesystem::path& path, const FloatImage& image);
 
 // ValueError unless the label image is non-empty and data.size() matches.

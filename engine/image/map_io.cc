@@ -104,6 +104,15 @@ void CheckMapValues(const fs::path& path, const FloatImage& image, const MapSpec
   if (spec.unit_vectors) CheckUnitVectors(path, image);
 }
 
+// A map from memory: what ReadTyped guarantees of a file's.
+void CheckInMemory(const std::string& source, const FloatImage& image, const MapSpec& spec) {
+  if (image.channels() != static_cast<int>(spec.names.size()))
+    throw ValueError(fmt::format("{}: a {} map has {} channel(s), not {}", source, spec.what, spec.names.size(),
+                                 image.channels()));
+  image_detail::CheckImageShape(source, image);
+  CheckMapValues(source, image, spec);
+}
+
 FloatImage ReadTyped(const fs::path& path, const MapSpec& spec) {
   const std::optional<MapFormat> format = FormatOf(path, spec.exr_only);
   if (!format)
@@ -169,6 +178,15 @@ FloatImage ReadScoreMap(const fs::path& path, const std::vector<std::string>& ex
         throw ValueError(fmt::format("{}: score channel '{}' is asked for twice", path.string(),
                                      expected_channels[i]));
   return ReadTyped(path, ScoreSpec(expected_channels));
+}
+
+void CheckDepthMap(const FloatImage& depth, const std::string& source) { CheckInMemory(source, depth, kDepth); }
+void CheckConfidenceMap(const FloatImage& confidence, const std::string& source) {
+  CheckInMemory(source, confidence, kConfidence);
+}
+void CheckScoreMap(const FloatImage& scores, const std::string& source) {
+  if (scores.channels() <= 0) throw ValueError(fmt::format("{}: a score map has no channels", source));
+  CheckInMemory(source, scores, ScoreSpec(scores.channel_names));
 }
 
 void WriteDepthMap(const fs::path& path, const FloatImage& depth, const ExrOptions& exr) {

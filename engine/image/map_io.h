@@ -44,6 +44,15 @@ FloatImage ReadNormalMap(const std::filesystem::path& path);
 FloatImage ReadScoreMap(const std::filesystem::path& path,
                         const std::vector<std::string>& expected_channels);
 
+// The readers' rules for maps that come from memory rather than a file (a
+// network or a stereo run in the same process): the map's channel count
+// (one for depth and confidence, at least one for scores), as many values as
+// the size and channels need, channel names non-empty and distinct, and the
+// values of the map's rule (table above). ValueError naming `source`.
+void CheckDepthMap(const FloatImage& depth, const std::string& source);
+void CheckConfidenceMap(const FloatImage& confidence, const std::string& source);
+void CheckScoreMap(const FloatImage& scores, const std::string& source);
+
 // Writers, atomic. The image must have the map's channel count (names are
 // replaced by the map's own); `exr` applies to .exr files only. ValueError for
 // a wrong channel count, an unknown extension or a value outside the rule.

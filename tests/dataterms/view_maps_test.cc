@@ -153,7 +153,7 @@ TEST(ViewMaps, BadMapsNameTheSourceAndTheValue) {
   {
     ViewMaps m = good;
     m.depth = FloatImage(16, 12, {"Z", "W"}, 1.0f);
-    expect_has(FailureOf(t, m), {"memory depth 0", "one channel, not 2"});
+    expect_has(FailureOf(t, m), {"memory depth 0", "has 1 channel(s), not 2"});
   }
   {
     ViewMaps m = good;
@@ -176,32 +176,32 @@ TEST(ViewMaps, BadMapsNameTheSourceAndTheValue) {
   {
     ViewMaps m = good;
     m.depth.data.resize(10);
-    expect_has(FailureOf(t, m), {"memory depth 0", "holds 10 values", "needs 192"});
+    expect_has(FailureOf(t, m), {"memory depth 0", "has 10 values", "needs 192"});
   }
   {
     ViewMaps m = good;
     m.confidence.data.push_back(1.0f);
-    expect_has(FailureOf(t, m), {"view 'v.png' confidence map", "holds 193 values"});
+    expect_has(FailureOf(t, m), {"view 'v.png' confidence map", "has 193 values"});
   }
   {
     ViewMaps m = good;
     m.confidence.data.clear();  // a size but no values is not "no confidence"
-    expect_has(FailureOf(t, m), {"confidence map", "holds 0 values"});
+    expect_has(FailureOf(t, m), {"confidence map", "has 0 values"});
   }
   {
     ViewMaps m = good;
     m.scores.channel_names.clear();
-    expect_has(FailureOf(t, m), {"view 'v.png' score map", "no channel names"});
+    expect_has(FailureOf(t, m), {"view 'v.png' score map", "no channels"});
   }
   {
     ViewMaps m = good;
     m.scores.channel_names[3] = "building";
-    expect_has(FailureOf(t, m), {"score map", "'building' appears twice"});
+    expect_has(FailureOf(t, m), {"score map", "duplicate channel name 'building'"});
   }
   {
     ViewMaps m = good;
     m.scores.channel_names[3] = "";
-    expect_has(FailureOf(t, m), {"score map", "channel 3 has no name"});
+    expect_has(FailureOf(t, m), {"score map", "empty channel name"});
   }
   const ViewMapSource none = [](int) { return std::shared_ptr<const ViewMaps>(); };
   try {
