@@ -58,7 +58,6 @@ json SceneSignature(const SceneFrameOptions& s) {
             {"roi", RoiJson(s.roi)},
             {"roi_percentile", s.roi_percentile},
             {"roi_min_views", s.roi_min_views},
-            {"roi_extent_skip", s.roi_extent_skip},
             {"roi_max_reach", s.roi_max_reach},
             {"roi_margin", s.roi_margin},
             {"scale_m_per_unit", s.scale_m_per_unit},
@@ -69,8 +68,8 @@ json SceneSignature(const SceneFrameOptions& s) {
 }
 
 // The options of SceneSignature that only move the region of interest.
-constexpr const char* kRegionKeys[] = {"roi",           "roi_percentile", "roi_margin", "roi_min_views",
-                                       "roi_max_reach", "roi_extent_skip", "roi_rule"};
+constexpr const char* kRegionKeys[] = {"roi", "roi_percentile", "roi_margin", "roi_min_views", "roi_max_reach",
+                                       "roi_rule"};
 
 // True when two dataset signatures differ at most in the region's options:
 // the poses, the frame and the images are then those of the workspace.

@@ -133,7 +133,6 @@ bool SceneFrameOptions::Check(std::string* why) const {
     return fail(fmt::format("scene.min_ground_support = {} must be in (0, 1]", min_ground_support));
   if (ransac_iterations < 1) return fail(fmt::format("scene.ransac_iterations = {} must be >= 1", ransac_iterations));
   if (roi_min_views < 0) return fail(fmt::format("scene.roi_min_views = {} must be >= 0", roi_min_views));
-  if (roi_extent_skip < 0) return fail(fmt::format("scene.roi_extent_skip = {} must be >= 0", roi_extent_skip));
   if (!(roi_max_reach > 0 && std::isfinite(roi_max_reach)))
     return fail(fmt::format("scene.roi_max_reach = {} must be > 0", roi_max_reach));
   if (!(roi_percentile >= 0 && roi_percentile < 50))
@@ -230,23 +229,14 @@ Eigen::AlignedBox3d RegionOfInterest(const Dataset& dataset, const Rigid3d& alig
   }
   constexpr std::size_t kMinRegionPoints = 20;
   if (seen.size() < kMinRegionPoints) return RegionOfInterest(all, o, ground_at_origin);
-  // Per axis, the extent up to the (roi_extent_skip + 1)-th point from
-  // each end: a stray long track or two cannot stretch the grid, a tail of
-  // points still reaches as far as it goes.
-  Eigen::Vector3d lo, hi;
-  const std::size_t skip = std::min<std::size_t>(static_cast<std::size_t>(o.roi_extent_skip), (seen.size() - 1) / 2);
-  for (int a = 0; a < 3; ++a) {
-    std::vector<double> v = Axis(seen, a);
-    std::nth_element(v.begin(), v.begin() + skip, v.end());
-    lo[a] = v[skip];
-    std::nth_element(v.begin(), v.end() - 1 - skip, v.end());
-    hi[a] = v[v.size() - 1 - skip];
-  }
+  Eigen::AlignedBox3d extent;
+  for (const Eigen::Vector3d& x : seen) extent.extend(x);
+  Eigen::Vector3d lo = extent.min();
   // Below a ground plane nothing is seen: the points there are reflections
   // and mismatches, so the floor keeps the percentile rule (terrain that
   // falls away below the plane still counts when that many points show it).
   if (ground_at_origin) lo.z() = Percentile(Axis(seen, 2), o.roi_percentile);
-  return Grow(lo, hi, o, ground_at_origin);
+  return Grow(lo, extent.max(), o, ground_at_origin);
 }
 
 SceneFrame EstimateSceneFrame(const Dataset& dataset, const SceneFrameOptions& o) {

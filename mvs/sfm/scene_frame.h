@@ -9,9 +9,8 @@
 // least `min_ground_support` of the points, its least-squares normal (oriented
 // towards the cameras) is the up direction: ground is levelled more precisely
 // than cameras are held. Otherwise the camera mean is kept.
-// Region of interest, in the aligned frame: the extent of the sparse points
-// that at least `roi_min_views` views see, less the `roi_extent_skip` most
-// extreme ones at each end of each axis (short tracks are where SfM's
+// Region of interest, in the aligned frame: the whole extent of the sparse
+// points that at least `roi_min_views` views see (short tracks are where SfM's
 // outliers are; long ones reach the far end of a street and the tops of its
 // facades, which percentiles cut away), kept within `roi_max_reach` median
 // observation distances of the cameras (far hills seen by every view do not
@@ -65,10 +64,6 @@ struct SceneFrameOptions {
   // Points seen by at least this many views bound the ROI by their whole
   // extent (>= 0; 0 = off: the percentiles below, of all points).
   int roi_min_views = 5;
-  // Of those points, this many at each end of each axis are left out of the
-  // extent (>= 0), against stray long tracks. 0: on CamVid the most extreme
-  // points are real (2 cost 0.004 and 0.010 reproj_miou; docs/benchmarks.md).
-  int roi_extent_skip = 0;
   // Those points count within this many median observation distances (a
   // camera to a point it sees) of the cameras' bounding box (> 0).
   double roi_max_reach = 10.0;

@@ -312,27 +312,20 @@ struct TrackScene {
   }
 };
 
-// Per axis the (skip + 1)-th smallest and largest of `pts`, grown by
-// `margin` of the size on every side.
-Eigen::AlignedBox3d Grown(const std::vector<Eigen::Vector3d>& pts, double margin, int skip = 0) {
-  Eigen::Vector3d lo, hi;
-  for (int a = 0; a < 3; ++a) {
-    std::vector<double> v;
-    for (const auto& p : pts) v.push_back(p[a]);
-    std::sort(v.begin(), v.end());
-    lo[a] = v[static_cast<size_t>(skip)];
-    hi[a] = v[v.size() - 1 - static_cast<size_t>(skip)];
-  }
-  const Eigen::Vector3d m = margin * (hi - lo);
-  return Eigen::AlignedBox3d(lo - m, hi + m);
+// min/max of `pts` grown by `margin` of the size on every side.
+Eigen::AlignedBox3d Grown(const std::vector<Eigen::Vector3d>& pts, double margin) {
+  Eigen::AlignedBox3d box;
+  for (const auto& p : pts) box.extend(p);
+  const Eigen::Vector3d m = margin * box.sizes();
+  return Eigen::AlignedBox3d(box.min() - m, box.max() + m);
 }
 
 TEST(SceneFrame, TrackedPointsBoundTheRegionByTheirWholeExtent) {
   TrackScene t;
   std::vector<Eigen::Vector3d> tracked;
   for (const SparsePoint& p : t.dataset.points) tracked.push_back(p.xyz);
-  // The far street: a thin tail of well-seen points out to y = 52, 3 % of them.
-  for (int k = 0; k < 12; ++k) {
+  // The far street: a thin tail of well-seen points out to y = 40, 2 % of them.
+  for (int k = 0; k < 8; ++k) {
     t.Add({0.5 * k - 2, 14.0 + 3.5 * k, 6.0 + 0.25 * k}, 6);
     tracked.push_back(t.dataset.points.back().xyz);
   }
@@ -343,25 +336,12 @@ TEST(SceneFrame, TrackedPointsBoundTheRegionByTheirWholeExtent) {
   t.dataset.points.back().track.assign(5, {1, 0});
   t.Add({-20, -5, -20}, 2);
   for (std::uint32_t id = 50; id < 55; ++id) t.dataset.points.back().track.push_back({id, 0});
-  // Two stray long tracks: the extent leaves the two most extreme points of each end out.
-  t.Add({25, 3, 25}, 7);
-  tracked.push_back(t.dataset.points.back().xyz);
-  t.Add({-25, 4, -25}, 7);
-  tracked.push_back(t.dataset.points.back().xyz);
   SceneFrameOptions o;
-  o.roi_extent_skip = 2;
   const Eigen::AlignedBox3d roi = RegionOfInterest(t.dataset, Rigid3d(), o, false);
-  const Eigen::AlignedBox3d expected = Grown(tracked, o.roi_margin, o.roi_extent_skip);
+  const Eigen::AlignedBox3d expected = Grown(tracked, o.roi_margin);
   EXPECT_LT((roi.min() - expected.min()).norm(), 1e-9) << roi.min().transpose();
   EXPECT_LT((roi.max() - expected.max()).norm(), 1e-9) << roi.max().transpose();
-  EXPECT_GT(roi.max().y(), 45.0);  // the tail is in
-  EXPECT_LT(roi.max().x(), 5.0);   // the strays are not
-  EXPECT_GT(roi.min().z(), -1.0);
-  // The default keeps every point of the extent, the strays too.
-  const Eigen::AlignedBox3d whole = RegionOfInterest(t.dataset, Rigid3d(), SceneFrameOptions{}, false);
-  const Eigen::AlignedBox3d expected_whole = Grown(tracked, o.roi_margin, 0);
-  EXPECT_LT((whole.max() - expected_whole.max()).norm(), 1e-9) << whole.max().transpose();
-  EXPECT_GT(whole.max().x(), 25.0);
+  EXPECT_GT(roi.max().y(), 40.0);  // the tail is in
 
   // Reflections under a ground plane, seen by many views: the extent keeps
   // them, the floor above a ground plane does not.
@@ -377,7 +357,7 @@ TEST(SceneFrame, TrackedPointsBoundTheRegionByTheirWholeExtent) {
   SceneFrameOptions off = o;
   off.roi_min_views = 0;
   const Eigen::AlignedBox3d cut = RegionOfInterest(t.dataset, Rigid3d(), off, false);
-  EXPECT_LT(cut.max().y(), 30.0);  // against 52.5 for the tail
+  EXPECT_LT(cut.max().y(), 25.0);
   EXPECT_LT(cut.max().x(), 10.0);
   // The box moves with the frame it is asked in.
   const Rigid3d shift(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, 2, 3));
