@@ -168,14 +168,19 @@ void CheckScoreSourcesExist(const ScoreOptions& s) {
       throw IoError(*path, fmt::format("{} does not exist (from the command line, or recorded in the workspace)", field));
 }
 
+// The score options as the scores stage runs them: sources (recorded ones
+// too) resolved from this folder, and checked to exist (IoError).
+ScoreOptions ResolvedScoreSources(ScoreOptions s) {
+  AbsoluteScoreSources(&s);
+  CheckScoreSourcesExist(s);
+  return s;
+}
+
 // Before a stage that forgets the scores' record runs: the scores will run
-// again, so their sources (recorded ones too, resolved from this folder)
-// must exist, or the run fails before it has forgotten or redone anything.
+// again, so their sources must exist, or the run fails before it has
+// forgotten or redone anything.
 void CheckScoresCanRun(const ScoreOptions& s) {
-  if (!HasScoreSource(s)) return;
-  ScoreOptions resolved = s;
-  AbsoluteScoreSources(&resolved);
-  CheckScoreSourcesExist(resolved);
+  if (HasScoreSource(s)) ResolvedScoreSources(s);
 }
 
 // The posed, undistorted views: COLMAP's SfM result, or the given model
@@ -286,8 +291,7 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
   // that continuing a workspace whose sources an earlier version recorded
   // relative is not a change of options (and they need not exist while the
   // scores stage is not run again).
-  AbsoluteScoreSources(&o.scores);
-  CheckScoreSourcesExist(o.scores);
+  o.scores = ResolvedScoreSources(o.scores);
   const bool existing = PhotoWorkspace::IsWorkspace(o.workspace);
   if (existing && !HasScoreSource(o.scores)) {
     // Continuing without naming the scores again: keep the ones it was made
@@ -429,9 +433,7 @@ PhotoReconstructResult ReconstructPhotos(const PhotoReconstructOptions& options)
     // A recorded source that is no longer there fails before the stage's
     // records are forgotten. Recorded relative ones are resolved from this
     // folder now, and recorded absolute.
-    ScoreOptions scores = o.scores;
-    AbsoluteScoreSources(&scores);
-    CheckScoreSourcesExist(scores);
+    ScoreOptions scores = ResolvedScoreSources(o.scores);
     const json run_sig = ScoresSignature(scores);
     const bool changed = ws.Stages().contains("scores");
     ws.ForgetFrom("scores");
