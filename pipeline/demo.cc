@@ -28,6 +28,16 @@ DemoOptions::DemoOptions() {
   // The hand-set urban prior lets ground run on under buildings and unseen
   // corners (docs/benchmarks.md, "Demo": miou 0.60 against 0.53 isotropic).
   reconstruct.prior = "urban";
+  // A denser capture than `semrec synth`'s default (24 views of 320x240):
+  // twice the views, each 640x480. On the whole town it lifts miou 0.772 ->
+  // 0.818 and f 0.952 -> 0.968 for about 12 s more of rendering and data
+  // term; 1280x960 gave only 0.823 for a minute more (docs/benchmarks.md,
+  // "Demo").
+  synth.cameras.street_views = 24;
+  synth.cameras.orbit_views = 16;
+  synth.cameras.aerial_views = 8;
+  synth.cameras.width_px = 640;
+  synth.cameras.height_px = 480;
 }
 
 bool DemoOptions::Check(std::string* why) const {
