@@ -242,14 +242,18 @@ DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, c
   if (!options.Check(&why)) throw ValueError(why);
   const int n = static_cast<int>(dataset.views.size());
   std::vector<DepthFillStats> per_view(static_cast<size_t>(n));
-  std::atomic<int> done{0};
+  // done: views filled; finished: views filled or with nothing to fill. Only
+  // a view that a cancel kept from starting is neither, so a cancel that
+  // comes while the last views run does not fail a fill that completed.
+  std::atomic<int> done{0}, finished{0};
   ParallelForEachIndex(n, [&](int i) {
-    if (cancel && cancel->load()) return;
     const View& view = dataset.views[i];
     if (view.depth_path.empty() || view.scores_path.empty()) {
+      ++finished;
       if (progress) progress->Advance();
       return;
     }
+    if (cancel && cancel->load()) return;
     FloatImage depth = ReadDepthMap(view.depth_path);
     FloatImage confidence = view.confidence_path.empty() ? FloatImage(depth.width, depth.height, {"confidence"}, 0.0f)
                                                          : ReadConfidenceMap(view.confidence_path);
@@ -265,9 +269,10 @@ DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, c
     WriteConfidenceMap(SemrecMapPath(out_root, MapKind::kConfidence, view.name), confidence);
     WriteDepthMap(SemrecMapPath(out_root, MapKind::kDepth, view.name), depth);
     ++done;
+    ++finished;
     if (progress) progress->Advance();
   });
-  if (cancel && cancel->load())
+  if (finished.load() < n)
     throw CancelledError(fmt::format("depth fill: cancelled; {} of {} views filled", done.load(), n));
   DepthFillStats total;
   for (const DepthFillStats& s : per_view) total += s;

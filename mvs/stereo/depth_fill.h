@@ -89,6 +89,7 @@ DepthFillStats FillDepthInSegments(const LabelImage& labels, const DepthFillOpti
 // null) advances once per view. When `cancel` (may be null) turns true, views
 // not yet begun are not filled and CancelledError says how many were; the
 // folder then holds some views' maps, and the caller must not take it as done.
+// A fill whose every view finished returns normally, whenever the flag turned.
 DepthFillStats FillDepthMaps(const Dataset& dataset, const std::filesystem::path& out_root,
                              const DepthFillOptions& options, Progress* progress,
                              const std::atomic<bool>* cancel = nullptr);

@@ -264,6 +264,15 @@ TEST(DepthFill, DatasetDriverWritesFilledMapsAndKeepsTheInputs) {
   }
   EXPECT_FALSE(std::filesystem::exists(SemrecMapPath(dir / "cancelled", MapKind::kDepth, "a.png")));
 
+  // A cancel fails the fill only when it kept a view from being filled: with
+  // nothing to fill (the view without scores alone), every view is finished,
+  // and the fill returns even though the flag is set.
+  Dataset nothing_to_fill = d;
+  nothing_to_fill.views = {no_scores};
+  const DepthFillStats none = FillDepthMaps(nothing_to_fill, dir / "nothing", DepthFillOptions{}, nullptr, &cancel);
+  EXPECT_EQ(none.filled, 0);
+  EXPECT_FALSE(std::filesystem::exists(SemrecMapPath(dir / "nothing", MapKind::kDepth, "b.png")));
+
   // A score map of another size names both files.
   WriteScoreMap(v.scores_path, FloatImage(32, 24, {"sky", "building"}));
   try {
