@@ -8,6 +8,12 @@
 // lowest index is rethrown: the same error for any thread count. After a
 // failure only items of lower index still start (one of them may fail first),
 // so a failing run does not do all the remaining work.
+//
+//   const int skipped = ParallelForEachIndexUntilCancelled(n, &flag, body);
+//   if (skipped > 0) throw CancelledError(...);   // some item never ran
+//
+// A cancellable loop starts no item once the flag is set and says how many it
+// left out: a flag that turns while the last items run cancels nothing.
 #pragma once
 
 #include <atomic>
@@ -51,6 +57,23 @@ void ParallelForEachIndex(int n, Body body) {
       },
       tbb::simple_partitioner());
   RethrowLowestIndexError(errors);
+}
+
+// ParallelForEachIndex, but an item whose turn comes after *cancel turned
+// true (null: never) does not run. Returns how many items did not run for
+// that reason: 0 means every item ran, whenever the flag turned. A failure
+// still rethrows as above.
+template <typename Body>
+int ParallelForEachIndexUntilCancelled(int n, const std::atomic<bool>* cancel, Body body) {
+  std::atomic<int> skipped{0};
+  ParallelForEachIndex(n, [&](int i) {
+    if (cancel && cancel->load()) {
+      ++skipped;
+      return;
+    }
+    body(i);
+  });
+  return skipped.load();
 }
 
 }  // namespace semrec

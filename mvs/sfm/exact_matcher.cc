@@ -202,8 +202,7 @@ std::vector<PairMatches> MatchImagePairs(const std::vector<ImageFeatures>& featu
       throw ValueError(fmt::format("image pair ({}, {}) is not two of the {} images", i, j, n));
   std::vector<PairMatches> out(pairs.size());
   // The error of the lowest failing pair, whatever the thread count.
-  ParallelForEachIndex(static_cast<int>(pairs.size()), [&](int k) {
-    if (cancel && cancel->load()) return;
+  const int skipped = ParallelForEachIndexUntilCancelled(static_cast<int>(pairs.size()), cancel, [&](int k) {
     const auto [i, j] = pairs[k];
     out[k].i = i;
     out[k].j = j;
@@ -212,7 +211,7 @@ std::vector<PairMatches> MatchImagePairs(const std::vector<ImageFeatures>& featu
     out[k].inliers = VerifyMatches(features[static_cast<size_t>(i)], features[static_cast<size_t>(j)], m, options);
     if (on_pair) on_pair();
   });
-  if (cancel && cancel->load()) throw CancelledError("feature matching cancelled");
+  if (skipped > 0) throw CancelledError("feature matching cancelled");
   return out;
 }
 

@@ -93,8 +93,9 @@ struct PairMatches {
 // Matches and verifies every pair, pairs in parallel (TBB); the result is
 // in the order of `pairs` and the same for any thread count. `on_pair` (may
 // be empty) is called once per finished pair, from any thread. When `cancel`
-// (may be null) turns true, the remaining pairs are skipped and
-// CancelledError is thrown. ValueError when the options fail Check().
+// (may be null) turns true, pairs not yet begun are skipped and
+// CancelledError is thrown (when none was left, the matches are returned).
+// ValueError when the options fail Check().
 std::vector<PairMatches> MatchImagePairs(const std::vector<ImageFeatures>& features,
                                          const std::vector<std::pair<int, int>>& pairs,
                                          const ExactMatchOptions& options,

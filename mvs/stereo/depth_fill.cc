@@ -242,18 +242,14 @@ DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, c
   if (!options.Check(&why)) throw ValueError(why);
   const int n = static_cast<int>(dataset.views.size());
   std::vector<DepthFillStats> per_view(static_cast<size_t>(n));
-  // done: views filled; finished: views filled or with nothing to fill. Only
-  // a view that a cancel kept from starting is neither, so a cancel that
-  // comes while the last views run does not fail a fill that completed.
-  std::atomic<int> done{0}, finished{0};
-  ParallelForEachIndex(n, [&](int i) {
+  // Only views with both maps are work; the others are done as they are.
+  std::vector<int> todo;
+  for (int i = 0; i < n; ++i)
+    if (!dataset.views[i].depth_path.empty() && !dataset.views[i].scores_path.empty()) todo.push_back(i);
+  if (progress) progress->Advance(static_cast<std::uint64_t>(n) - todo.size());
+  const int skipped = ParallelForEachIndexUntilCancelled(static_cast<int>(todo.size()), cancel, [&](int k) {
+    const int i = todo[static_cast<size_t>(k)];
     const View& view = dataset.views[i];
-    if (view.depth_path.empty() || view.scores_path.empty()) {
-      ++finished;
-      if (progress) progress->Advance();
-      return;
-    }
-    if (cancel && cancel->load()) return;
     FloatImage depth = ReadDepthMap(view.depth_path);
     FloatImage confidence = view.confidence_path.empty() ? FloatImage(depth.width, depth.height, {"confidence"}, 0.0f)
                                                          : ReadConfidenceMap(view.confidence_path);
@@ -268,12 +264,11 @@ DepthFillStats FillDepthMaps(const Dataset& dataset, const fs::path& out_root, c
     per_view[i] = FillDepthInSegments(labels, options, &depth, &confidence);
     WriteConfidenceMap(SemrecMapPath(out_root, MapKind::kConfidence, view.name), confidence);
     WriteDepthMap(SemrecMapPath(out_root, MapKind::kDepth, view.name), depth);
-    ++done;
-    ++finished;
     if (progress) progress->Advance();
   });
-  if (finished.load() < n)
-    throw CancelledError(fmt::format("depth fill: cancelled; {} of {} views filled", done.load(), n));
+  if (skipped > 0)
+    throw CancelledError(fmt::format("depth fill: cancelled; {} of {} views filled",
+                                     static_cast<int>(todo.size()) - skipped, n));
   DepthFillStats total;
   for (const DepthFillStats& s : per_view) total += s;
   return total;

@@ -23,14 +23,14 @@ namespace fs = std::filesystem;
 namespace {
 
 // Runs body(i) for i in [0, n) in parallel, one task per index, reporting
-// each finished index to the callback; stops taking new work once cancelled.
-// A failing view rethrows the error of the lowest index (see core/parallel.h).
+// each finished index to the callback; stops taking new work once cancelled
+// and returns how many views it left out (core/parallel.h). A failing view
+// rethrows the error of the lowest index.
 template <typename Body>
-void ForEachView(int n, std::atomic<int>* done, int total, const StereoProgressCallback& callback,
-                 std::atomic<bool>* cancelled, Body body) {
+int ForEachView(int n, std::atomic<int>* done, int total, const StereoProgressCallback& callback,
+                std::atomic<bool>* cancelled, Body body) {
   std::mutex mutex;
-  ParallelForEachIndex(n, [&](int i) {
-    if (cancelled->load()) return;
+  return ParallelForEachIndexUntilCancelled(n, cancelled, [&](int i) {
     body(i);
     const int d = ++*done;
     if (callback) {
@@ -91,7 +91,7 @@ DepthMapsSummary ComputeDepthMaps(const Dataset& dataset, const fs::path& root,
   Progress progress("stereo", static_cast<std::uint64_t>(total));
   // Pass 1: raw maps on the pinhole grid of each view.
   std::vector<StereoResult> raw(num_views);
-  ForEachView(num_work, &done, total, callback, &cancelled, [&](int i) {
+  const int skipped_raw = ForEachView(num_work, &done, total, callback, &cancelled, [&](int i) {
     const int v = work[i];
     std::vector<StereoView> nbrs;
     for (int n : neighbors[v]) nbrs.push_back(*images[n]);
@@ -99,7 +99,7 @@ DepthMapsSummary ComputeDepthMaps(const Dataset& dataset, const fs::path& root,
                              options);
     progress.Advance();
   });
-  if (cancelled.load()) throw CancelledError("stereo: cancelled; no depth map was written");
+  if (skipped_raw > 0) throw CancelledError("stereo: cancelled; no depth map was written");
 
   // Pass 2: consistency against the neighbours' raw maps (or their maps on
   // disk when they were skipped), speckles, resampling, writing.
@@ -115,7 +115,7 @@ DepthMapsSummary ComputeDepthMaps(const Dataset& dataset, const fs::path& root,
   }
   std::atomic<std::int64_t> valid{0}, pixels{0};
   std::atomic<int> written{0};
-  ForEachView(num_work, &done, total, callback, &cancelled, [&](int i) {
+  const int skipped_written = ForEachView(num_work, &done, total, callback, &cancelled, [&](int i) {
     const int v = work[i];
     StereoResult r = raw[v];
     if (consistency) {
@@ -133,7 +133,7 @@ DepthMapsSummary ComputeDepthMaps(const Dataset& dataset, const fs::path& root,
       RemoveSpeckles(&r.depth, &r.confidence, options.speckle_max_px, options.speckle_rel_depth);
       progress.Advance();
     }
-    if (cancelled.load()) return;
+    // A view that started is written whole: a cancel stops only views not begun.
     const Camera& camera = dataset.CameraOf(dataset.views[v]);
     const FloatImage depth = ResampleToCamera(r.depth, camera);
     const FloatImage conf = ResampleToCamera(r.confidence, camera);
@@ -150,7 +150,7 @@ DepthMapsSummary ComputeDepthMaps(const Dataset& dataset, const fs::path& root,
   summary.total_px = pixels.load();
   summary.computed = written.load();
   summary.seconds = timer.ElapsedSeconds();
-  if (cancelled.load())
+  if (skipped_written > 0)
     throw CancelledError(fmt::format("stereo: cancelled after {} of {} views", summary.computed,
                                      num_work));
   return summary;

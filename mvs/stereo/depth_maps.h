@@ -20,8 +20,10 @@
 namespace semrec {
 
 // Called after each view of each pass with (steps done, steps in all);
-// returning false cancels: views under way finish, nothing more is written,
-// and ComputeDepthMaps throws CancelledError. Called from one thread at a time.
+// returning false cancels: views under way finish (in the writing pass their
+// maps are written whole), no view starts after it, and ComputeDepthMaps
+// throws CancelledError, unless no view was left to start. Called from one
+// thread at a time.
 using StereoProgressCallback = std::function<bool(int done, int total)>;
 
 struct DepthMapsSummary {

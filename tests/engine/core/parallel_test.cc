@@ -39,6 +39,38 @@ TEST(ParallelForEachIndex, RethrowsTheLowestFailingIndexForAnyThreadCount) {
   }
 }
 
+TEST(ParallelForEachIndexUntilCancelled, CountsTheItemsACancelKeptFromRunning) {
+  std::vector<std::atomic<int>> runs(100);
+  EXPECT_EQ(ParallelForEachIndexUntilCancelled(100, nullptr, [&](int i) { ++runs[static_cast<size_t>(i)]; }), 0);
+  for (const auto& r : runs) EXPECT_EQ(r.load(), 1);
+  // Set before the loop: no item runs, every one is counted.
+  std::atomic<bool> cancel{true};
+  EXPECT_EQ(ParallelForEachIndexUntilCancelled(100, &cancel, [](int) { FAIL() << "an item ran"; }), 100);
+  // Set while the last item runs: it finishes, and nothing was left out.
+  cancel = false;
+  int ran = 0;
+  EXPECT_EQ(ParallelForEachIndexUntilCancelled(1, &cancel, [&](int) {
+              cancel = true;
+              ++ran;
+            }),
+            0);
+  EXPECT_EQ(ran, 1);
+  // On one thread every item after the one that cancels is left out, and
+  // every item before it ran (in whatever order TBB hands them out).
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    cancel = false;
+    std::vector<int> order;
+    const int skipped = ParallelForEachIndexUntilCancelled(100, &cancel, [&](int i) {
+      order.push_back(i);
+      if (i == 9) cancel = true;
+    });
+    ASSERT_FALSE(order.empty());
+    EXPECT_EQ(order.back(), 9);
+    EXPECT_EQ(skipped + static_cast<int>(order.size()), 100);
+  }
+}
+
 TEST(RethrowLowestIndexError, NullsAreSkipped) {
   std::vector<std::exception_ptr> errors(4);
   EXPECT_NO_THROW(RethrowLowestIndexError(errors));
