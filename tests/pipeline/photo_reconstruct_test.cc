@@ -347,19 +347,22 @@ TEST(PhotoReconstruct, ARegionChangeKeepsTheMapsAndFusesAgain) {
 TEST(PhotoReconstruct, RelativeScoreSourcesAreFoundFromAnotherFolder) {
   testing::ScratchDir dir;
   PhotoReconstructOptions o = PlaneViewsOptions(dir.path());
-  const fs::path cwd = fs::current_path();
-  fs::current_path(dir.path());
   o.scores.from_labels = "labels";
-  const PhotoReconstructResult first = ReconstructPhotos(o);
+  PhotoReconstructResult first;
+  {
+    testing::InFolder in_scratch(dir.path());
+    first = ReconstructPhotos(o);
+  }
   EXPECT_TRUE(first.stage_seconds["scores"].is_number()) << first.stage_seconds.dump();
   fs::create_directories(dir / "elsewhere");
-  fs::current_path(dir / "elsewhere");
   PhotoReconstructOptions again = o;
   again.scores = ScoreOptions{};  // continuing without naming the scores
   again.stereo.num_planes = 24;   // the stereo runs again, and with it the scores stage
   PhotoReconstructResult second;
-  EXPECT_NO_THROW(second = ReconstructPhotos(again));
-  fs::current_path(cwd);
+  {
+    testing::InFolder elsewhere(dir / "elsewhere");
+    EXPECT_NO_THROW(second = ReconstructPhotos(again));
+  }
   EXPECT_TRUE(second.stage_seconds["fusion"].is_number()) << second.stage_seconds.dump();
   const nlohmann::json sig = PhotoWorkspace::Open(o.workspace).Stages()["scores"]["signature"];
   EXPECT_EQ(fs::path(sig["from_labels"].get<std::string>()), (dir / "labels").lexically_normal()) << sig.dump();
@@ -377,23 +380,24 @@ TEST(PhotoReconstruct, SourcesRecordedRelativeByAnEarlierVersionAreNoChange) {
   nlohmann::json stages = nlohmann::json::parse(ReadFileToString(stages_file));
   stages["scores"]["signature"]["from_labels"] = "labels";
   WriteTextFileAtomically(stages_file, stages.dump(2));
-  const fs::path cwd = fs::current_path();
   fs::create_directories(dir / "elsewhere");
-  fs::current_path(dir / "elsewhere");
   PhotoReconstructOptions again = o;
   again.scores = ScoreOptions{};
   PhotoReconstructResult second;
-  EXPECT_NO_THROW(second = ReconstructPhotos(again));
-  fs::current_path(cwd);
+  {
+    testing::InFolder elsewhere(dir / "elsewhere");
+    EXPECT_NO_THROW(second = ReconstructPhotos(again));
+  }
   EXPECT_EQ(second.stage_seconds["scores"], "cached") << second.stage_seconds.dump();
   EXPECT_EQ(second.stage_seconds["fusion"], "cached") << second.stage_seconds.dump();
   // When the stage runs again (new depth maps), the relative source is taken
   // from the current folder and recorded absolute from then on.
-  fs::current_path(dir.path());
   again.stereo.num_planes = 24;
   PhotoReconstructResult third;
-  EXPECT_NO_THROW(third = ReconstructPhotos(again));
-  fs::current_path(cwd);
+  {
+    testing::InFolder in_scratch(dir.path());
+    EXPECT_NO_THROW(third = ReconstructPhotos(again));
+  }
   EXPECT_TRUE(third.stage_seconds["scores"].is_number()) << third.stage_seconds.dump();
   const nlohmann::json sig = PhotoWorkspace::Open(o.workspace).Stages()["scores"]["signature"];
   EXPECT_EQ(fs::path(sig["from_labels"].get<std::string>()), (dir / "labels").lexically_normal()) << sig.dump();

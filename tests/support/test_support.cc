@@ -28,6 +28,15 @@ ScratchDir::~ScratchDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
+InFolder::InFolder(const std::filesystem::path& path) : previous_(std::filesystem::current_path()) {
+  std::filesystem::current_path(path);
+}
+
+InFolder::~InFolder() {
+  std::error_code ec;
+  std::filesystem::current_path(previous_, ec);
+}
+
 std::filesystem::path SharedDataDir() {
   const char* env = std::getenv("SEMREC_SHARED_DATA");
   std::filesystem::path dir = env ? env : "";

@@ -21,6 +21,20 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
+// The current folder set to `path` while the object lives, and set back when
+// it dies, also when an assertion or an exception leaves the scope early (a
+// test left in a removed scratch folder would break the tests after it).
+class InFolder {
+ public:
+  explicit InFolder(const std::filesystem::path& path);
+  ~InFolder();
+  InFolder(const InFolder&) = delete;
+  InFolder& operator=(const InFolder&) = delete;
+
+ private:
+  std::filesystem::path previous_;
+};
+
 // ../shared/data, or empty when it is absent (tests then skip).
 std::filesystem::path SharedDataDir();
 

@@ -279,12 +279,6 @@ TEST(SceneFrame, BadSceneFrameFilesNameTheFileAndTheKey) {
   EXPECT_THROW(ReadAlignedFromInput(dir / "missing.json"), IoError);
 }
 
-}  // namespace
-}  // namespace semrec
-
-namespace semrec {
-namespace {
-
 // Cameras along y from 0 to 10 at x = z = 0 (image ids 1..11), a block of
 // points seen by many of them, and whatever the test adds.
 struct TrackScene {
