@@ -217,6 +217,10 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--class-depth", p.dataterm.class_depth_voxels,
                   "Depth of the layer that receives the class costs, voxels")
       ->capture_default_str();
+  sub->add_option("--class-label-depth", p.dataterm.class_label_depth_voxels,
+                  "Part of that layer, from its start, where the labels' costs differ, voxels "
+                  "(deeper: occupied vs free only)")
+      ->capture_default_str();
   sub->add_option("--class-free-mix", p.dataterm.free_class_cost_mix,
                   "Class cost of free space between the best (0) and the mean (1) class cost")
       ->capture_default_str();

@@ -33,6 +33,10 @@ double DataTermOptions::ClassOffsetM(double depth_m, double voxel_size_m) const 
   return std::max(class_offset_voxels * voxel_size_m, class_offset_sigmas * DepthSigmaM(depth_m));
 }
 
+double DataTermOptions::LabelledClassDepthVoxels() const {
+  return std::min(class_label_depth_voxels, class_depth_voxels);
+}
+
 double DataTermOptions::ClassPrecisionWeight(double depth_m, double voxel_size_m) const {
   return class_precision_weighting ? 1.0 / (1.0 + DepthSigmaM(depth_m) / voxel_size_m) : 1.0;
 }
@@ -52,6 +56,8 @@ bool DataTermOptions::Check(std::string* why) const {
   if (!non_negative(class_weight)) return fail("class_weight", class_weight, ">= 0");
   if (!positive(class_depth_voxels))
     return fail("class_depth_voxels", class_depth_voxels, "> 0");
+  if (!positive(class_label_depth_voxels))
+    return fail("class_label_depth_voxels", class_label_depth_voxels, "> 0");
   if (!non_negative(class_offset_voxels))
     return fail("class_offset_voxels", class_offset_voxels, ">= 0");
   if (!non_negative(class_offset_sigmas))
@@ -88,6 +94,7 @@ nlohmann::json DataTermOptions::ToJson() const {
           {"beta", beta},
           {"class_weight", class_weight},
           {"class_depth_voxels", class_depth_voxels},
+          {"class_label_depth_voxels", class_label_depth_voxels},
           {"class_offset_voxels", class_offset_voxels},
           {"class_offset_sigmas", class_offset_sigmas},
           {"class_precision_weighting", class_precision_weighting},

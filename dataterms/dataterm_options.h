@@ -46,6 +46,15 @@ struct DataTermOptions {
   // Depth behind the measured surface that receives the class costs, in
   // voxels (> 0); the class costs go to (d + offset, d + offset + class_depth].
   double class_depth_voxels = 3.0;
+  // How much of that layer, from its start, tells the labels apart, in
+  // voxels (> 0; class_depth_voxels or more = the whole layer). Deeper, the
+  // layer says only "solid": every occupied label pays the pixel's least
+  // class cost, free space its σ_0. A class holds near the surface the pixel
+  // sees, while a ray that goes on behind a facade's foot passes into the
+  // ground: a whole layer of "building" put the footprints 1–2 voxels into
+  // the terrain; 0.5 lets ground climb into buildings (docs/dataterms.md,
+  // "Labels near the surface, solid deeper").
+  double class_label_depth_voxels = 1.5;
   // Where the class layer starts behind the measured depth, in voxels (>= 0):
   // offset = max(class_offset_voxels · voxel, class_offset_sigmas · σ(d)).
   // Class costs favour occupied a little (free pays more, see
@@ -127,6 +136,9 @@ struct DataTermOptions {
   double BandM(double depth_m, double voxel_size_m) const;
   // Where the class layer starts behind the measured depth d, metres.
   double ClassOffsetM(double depth_m, double voxel_size_m) const;
+  // How much of the class layer has the labels' own costs, voxels: the
+  // labelled part, at most the whole layer.
+  double LabelledClassDepthVoxels() const;
   // The factor of a pixel's class costs at measured depth d (1 without
   // class_precision_weighting).
   double ClassPrecisionWeight(double depth_m, double voxel_size_m) const;

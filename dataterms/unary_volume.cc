@@ -32,11 +32,17 @@ struct PixelRule {
   float band_front = -INFINITY;          // z < band_front: free_cost to free space
   float band_back = -INFINITY;           // band: [band_front, band_back]
   float class_begin = INFINITY;          // class layer: (class_begin, class_end]
+  float label_end = -INFINITY;           // (class_begin, label_end]: the labels' own costs
   float class_end = -INFINITY;
   float free_cost = 0;                   // −free_space_weight · w, or the sky cost
   float band_cost = 0;                   // β · w
-  float reach = -INFINITY;               // the deepest z the pixel says anything about
 };
+
+// The deepest z the pixel says anything about: its band or layer; without a
+// depth, how far its free space goes (sky: +∞; a silent pixel: −∞).
+inline float ReachOf(const PixelRule& r) {
+  return std::isfinite(r.band_back) ? std::max(r.band_back, r.class_end) : r.band_front;
+}
 
 // The free-space reward inside a view's clearance (z < near_free_depth):
 // camera_free_weight · β times the view's median confidence. Far stronger
@@ -79,11 +85,9 @@ PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
     // "free" as near as its view measured nothing (near_free_depth).
     if (!ev.sky_cost.empty() && ev.sky_cost[pixel] != 0.0f) {
       r.band_front = INFINITY;
-      r.reach = INFINITY;
       r.free_cost = ev.sky_cost[pixel];
     } else if (ev.near_free_depth > 0) {
       r.band_front = ev.near_free_depth;
-      r.reach = ev.near_free_depth;
       r.free_cost = NearFreeCost(ev, options);
     }
     return r;
@@ -95,16 +99,15 @@ PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
   r.band_back = static_cast<float>(d + band);
   r.free_cost = -static_cast<float>(options.free_space_weight * w);
   r.band_cost = static_cast<float>(options.beta * w);
-  r.reach = r.band_back;
   if (ev.has_classes()) {
     const double begin = d + options.ClassOffsetM(d, voxel_size_m);
     r.class_begin = static_cast<float>(begin);
+    r.label_end = static_cast<float>(begin + options.LabelledClassDepthVoxels() * voxel_size_m);
     r.class_end = static_cast<float>(begin + options.class_depth_voxels * voxel_size_m);
     const float factor = static_cast<float>(options.class_weight * w *
                                             options.ClassPrecisionWeight(d, voxel_size_m));
     const float* sigma = &ev.class_cost[static_cast<size_t>(pixel) * ev.num_labels];
     for (int l = 0; l < ev.num_labels; ++l) class_out[l] = factor * sigma[l];
-    r.reach = std::max(r.reach, r.class_end);
   }
   return r;
 }
@@ -126,7 +129,15 @@ inline bool AddRuleCosts(const PixelRule& r, const NearRule& near, const float* 
     said = true;
   }
   if (z > r.class_begin && z <= r.class_end) {
-    for (int l = 0; l < num_labels; ++l) out[l * stride] += classes[l];
+    if (z <= r.label_end) {
+      for (int l = 0; l < num_labels; ++l) out[l * stride] += classes[l];
+    } else {
+      // Deeper: solid, of no class in particular.
+      float least = INFINITY;
+      for (int l = 1; l < num_labels; ++l) least = std::min(least, classes[l]);
+      out[0] += classes[0];
+      for (int l = 1; l < num_labels; ++l) out[l * stride] += least;
+    }
     said = true;
   }
   return said;
@@ -166,7 +177,7 @@ void SummarizeTiles(int width, int height, PreparedView* view) {
       const bool first = x % kTile == 0 && y % kTile == 0;
       if (first) t.free_cost = r.free_cost;
       t.min_front = std::min(t.min_front, r.band_front);
-      t.max_reach = std::max(t.max_reach, r.reach);
+      t.max_reach = std::max(t.max_reach, ReachOf(r));
       // A depth pixel has a finite band front; sky (+inf) and silent (−inf) pixels do not.
       t.uniform = t.uniform && std::isfinite(r.band_front) && r.free_cost == t.free_cost;
     }

@@ -257,6 +257,7 @@ void ReadReconstructKeys(Fields& f, BenchConfiguration* c) {
   f.Number("beta", &r.dataterm.beta);
   f.Number("class_weight", &r.dataterm.class_weight);
   f.Number("class_depth_voxels", &r.dataterm.class_depth_voxels);
+  f.Number("class_label_depth_voxels", &r.dataterm.class_label_depth_voxels);
   f.Number("class_offset_voxels", &r.dataterm.class_offset_voxels);
   f.Number("class_offset_sigmas", &r.dataterm.class_offset_sigmas);
   f.Number("free_class_cost_mix", &r.dataterm.free_class_cost_mix);

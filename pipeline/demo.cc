@@ -29,7 +29,7 @@ DemoOptions::DemoOptions() {
   // corners (docs/benchmarks.md, "Demo": miou 0.60 against 0.53 isotropic).
   reconstruct.prior = "urban";
   // A denser capture than `semrec synth`'s default (24 views of 320x240):
-  // twice the views, each 640x480. On the whole town it lifts miou 0.772 ->
+  // twice the views, each 640x480. On the whole town it lifted miou 0.772 ->
   // 0.818 and f 0.952 -> 0.968 for about 14 s more of synthesis and data
   // term; 1280x960 gave only 0.823 for a minute more of rendering
   // (docs/benchmarks.md, "Demo").

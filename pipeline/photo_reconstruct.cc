@@ -233,12 +233,13 @@ void HoldWidthsInScene(const Dataset& dataset, std::int64_t reference_voxels, Re
   reference.max_voxels = reference_voxels;
   const double f = ChooseGrid(dataset, reference).voxel_size_m / ChooseGrid(dataset, fusion->grid).voxel_size_m;
   DataTermOptions& d = fusion->dataterm;
-  for (double* w : {&d.band_voxels, &d.class_offset_voxels, &d.class_depth_voxels, &d.camera_free_radius_voxels,
-                    &d.tsdf_truncation_voxels})
+  for (double* w : {&d.band_voxels, &d.class_offset_voxels, &d.class_depth_voxels, &d.class_label_depth_voxels,
+                    &d.camera_free_radius_voxels, &d.tsdf_truncation_voxels})
     *w *= f;
   SEMREC_LOG_INFO("fusion: no depth noise model: the data term's widths are those of a {}-voxel grid ({:.2f} x "
-                  "this grid's voxels: band {:.2f}, class layer {:.2f} + {:.2f} voxels)",
-                  reference_voxels, f, d.band_voxels, d.class_offset_voxels, d.class_depth_voxels);
+                  "this grid's voxels: band {:.2f}, class layer {:.2f} + {:.2f} voxels, labelled {:.2f})",
+                  reference_voxels, f, d.band_voxels, d.class_offset_voxels, d.class_depth_voxels,
+                  d.LabelledClassDepthVoxels());
 }
 
 bool PhotoReconstructOptions::Check(std::string* why) const {

@@ -115,6 +115,44 @@ TEST(DataTerms, SemanticClassCostsGoBehindTheSurface) {
                               costs.layout.Locate({5, 4, 25}).second]);
 }
 
+TEST(DataTerms, ClassLayerTellsLabelsApartOnlyNearTheSurface) {
+  // Band [2.00, 2.10]; class layer (2.10, 2.50], of which (2.10, 2.30] has
+  // the labels' own costs and (2.30, 2.50] only "solid": every occupied label
+  // pays the least class cost (ground's), free space the mean.
+  PlaneScene scene(2.05);
+  scene.AddScores({0.1f, 0.6f, 0.3f, 0.0f, 0.0f});
+  DataTermOptions options;
+  options.band_voxels = 0.5;
+  options.class_offset_voxels = 0.5;
+  options.class_depth_voxels = 4;
+  options.class_label_depth_voxels = 2;
+  options.free_class_cost_mix = 1;
+  options.class_cost_clamp = 4;
+  options.class_precision_weighting = false;
+  UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  const double s_ground = -std::log(0.6), s_building = -std::log(0.3), s_other = 4.0;
+  const double s_free = (s_ground + s_building + 2 * s_other) / 4;
+  for (int k : {21, 22}) {  // z = 2.15, 2.25
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 0), s_free, 1e-5) << k;
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 1), s_ground, 1e-5) << k;
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 2), s_building, 1e-5) << k;
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 4), s_other, 1e-5) << k;
+  }
+  for (int k : {23, 24}) {  // z = 2.35, 2.45
+    EXPECT_NEAR(costs.Cost({5, 4, k}, 0), s_free, 1e-5) << k;
+    for (int l = 1; l < 5; ++l) EXPECT_NEAR(costs.Cost({5, 4, k}, l), s_ground, 1e-5) << k << " " << l;
+  }
+  for (int l = 0; l < 5; ++l) EXPECT_EQ(costs.Cost({5, 4, 25}, l), 0.0f) << l;  // z = 2.55
+  // A label depth beyond the layer is the whole layer.
+  options.class_label_depth_voxels = 10;
+  UnaryVolume whole = AccumulateUnaries(scene.dataset, scene.spec, options);
+  EXPECT_NEAR(whole.Cost({5, 4, 24}, 2), s_building, 1e-5);
+  options.class_label_depth_voxels = 0;
+  std::string why;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("class_label_depth_voxels = 0"), std::string::npos) << why;
+}
+
 TEST(DataTerms, ClassLayerOffsetAndFreeCostMix) {
   PlaneScene scene(2.05);
   scene.AddScores({0.1f, 0.6f, 0.3f, 0.0f, 0.0f});

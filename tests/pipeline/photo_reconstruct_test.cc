@@ -482,6 +482,8 @@ TEST(PhotoReconstruct, WithoutANoiseModelTheWidthsKeepTheirLengthOnAFinerGrid) {
   const DataTermOptions defaults;
   EXPECT_NEAR(fusion.dataterm.band_voxels, f * defaults.band_voxels, 0.02 * f * defaults.band_voxels);
   EXPECT_NEAR(fusion.dataterm.class_depth_voxels, f * defaults.class_depth_voxels, 0.02 * f * defaults.class_depth_voxels);
+  EXPECT_NEAR(fusion.dataterm.class_label_depth_voxels, f * defaults.class_label_depth_voxels,
+              0.02 * f * defaults.class_label_depth_voxels);
   EXPECT_NEAR(fusion.dataterm.class_offset_voxels, f * defaults.class_offset_voxels,
               0.02 * f * defaults.class_offset_voxels);
   EXPECT_NEAR(fusion.dataterm.camera_free_radius_voxels, f * defaults.camera_free_radius_voxels,
