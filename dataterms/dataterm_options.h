@@ -57,10 +57,14 @@ struct DataTermOptions {
   double class_label_depth_voxels = 1.5;
   // Where the class layer starts behind the measured depth, in voxels (>= 0):
   // offset = max(class_offset_voxels · voxel, class_offset_sigmas · σ(d)).
-  // Class costs favour occupied a little (free pays more, see
-  // free_class_cost_mix), so a layer that starts right at d leaks in front of
-  // the surface; one voxel keeps that bias inside the solid.
-  double class_offset_voxels = 1.0;
+  // 0: the layer starts at d. Its class costs favour occupied a little (free
+  // pays more, see free_class_cost_mix), which can leak in front of noisy
+  // surfaces; 1 voxel kept that bias inside the solid, but with the labelled
+  // part (above) 0 gave miou +0.003 to +0.005 on three towns (mostly less
+  // fill under cars, whose layers now end 1 voxel higher) and CamVid
+  // reproj_miou +0.002 (docs/dataterms.md, "Labels near the surface, solid
+  // deeper").
+  double class_offset_voxels = 0.0;
   // The same offset in noise standard deviations (>= 0). 0: a far view's
   // layer is not pushed 2σ (metres) behind its depth, where it lands past
   // thin solids and, at a facade's foot, under the terrain (docs/dataterms.md,

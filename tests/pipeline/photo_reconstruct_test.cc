@@ -476,6 +476,7 @@ TEST(PhotoReconstruct, WithoutANoiseModelTheWidthsKeepTheirLengthOnAFinerGrid) {
   Dataset d;
   d.roi = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(8, 8, 5));
   ReconstructOptions fusion;  // 2 000 000 voxels, chosen size
+  fusion.dataterm.class_offset_voxels = 1.0;  // the default is 0, which scales to 0
   HoldWidthsInScene(d, 500'000, &fusion);
   // Voxel edges go with the cube root of the voxel count: 4x the voxels, 4^(1/3) x the widths in them.
   const double f = std::cbrt(4.0);
@@ -484,8 +485,7 @@ TEST(PhotoReconstruct, WithoutANoiseModelTheWidthsKeepTheirLengthOnAFinerGrid) {
   EXPECT_NEAR(fusion.dataterm.class_depth_voxels, f * defaults.class_depth_voxels, 0.02 * f * defaults.class_depth_voxels);
   EXPECT_NEAR(fusion.dataterm.class_label_depth_voxels, f * defaults.class_label_depth_voxels,
               0.02 * f * defaults.class_label_depth_voxels);
-  EXPECT_NEAR(fusion.dataterm.class_offset_voxels, f * defaults.class_offset_voxels,
-              0.02 * f * defaults.class_offset_voxels);
+  EXPECT_NEAR(fusion.dataterm.class_offset_voxels, f * 1.0, 0.02 * f);
   EXPECT_NEAR(fusion.dataterm.camera_free_radius_voxels, f * defaults.camera_free_radius_voxels,
               0.02 * f * defaults.camera_free_radius_voxels);
   EXPECT_NEAR(fusion.dataterm.tsdf_truncation_voxels, f * defaults.tsdf_truncation_voxels,
