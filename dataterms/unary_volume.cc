@@ -32,7 +32,7 @@ struct PixelRule {
   float band_front = -INFINITY;          // z < band_front: free_cost to free space
   float band_back = -INFINITY;           // band: [band_front, band_back]
   float class_begin = INFINITY;          // class layer: (class_begin, class_end]
-  float label_end = -INFINITY;           // (class_begin, label_end]: the labels' own costs
+  float solid_cost = 0;                  // deep part of the layer: every occupied label's cost
   float class_end = -INFINITY;
   float free_cost = 0;                   // −free_space_weight · w, or the sky cost
   float band_cost = 0;                   // β · w
@@ -57,10 +57,14 @@ float NearFreeCost(const ViewEvidence& ev, const DataTermOptions& options) {
 struct NearRule {
   float depth = -INFINITY;
   float cost = 0;
+  // The class layer's labelled part, metres: (class_begin, class_begin + label_depth]
+  // has the labels' own costs, the rest of the layer solid_cost.
+  float label_depth = 0;
 };
 
-NearRule MakeNearRule(const ViewEvidence& ev, const DataTermOptions& options) {
+NearRule MakeNearRule(const ViewEvidence& ev, double voxel_size_m, const DataTermOptions& options) {
   NearRule n;
+  n.label_depth = static_cast<float>(options.LabelledClassDepthVoxels() * voxel_size_m);
   if (ev.near_free_depth > 0) {
     n.depth = ev.near_free_depth;
     n.cost = NearFreeCost(ev, options);
@@ -102,12 +106,14 @@ PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
   if (ev.has_classes()) {
     const double begin = d + options.ClassOffsetM(d, voxel_size_m);
     r.class_begin = static_cast<float>(begin);
-    r.label_end = static_cast<float>(begin + options.LabelledClassDepthVoxels() * voxel_size_m);
     r.class_end = static_cast<float>(begin + options.class_depth_voxels * voxel_size_m);
     const float factor = static_cast<float>(options.class_weight * w *
                                             options.ClassPrecisionWeight(d, voxel_size_m));
     const float* sigma = &ev.class_cost[static_cast<size_t>(pixel) * ev.num_labels];
     for (int l = 0; l < ev.num_labels; ++l) class_out[l] = factor * sigma[l];
+    // Deeper in the layer: solid, of no class in particular.
+    r.solid_cost = INFINITY;
+    for (int l = 1; l < ev.num_labels; ++l) r.solid_cost = std::min(r.solid_cost, class_out[l]);
   }
   return r;
 }
@@ -129,14 +135,11 @@ inline bool AddRuleCosts(const PixelRule& r, const NearRule& near, const float* 
     said = true;
   }
   if (z > r.class_begin && z <= r.class_end) {
-    if (z <= r.label_end) {
+    if (z <= r.class_begin + near.label_depth) {
       for (int l = 0; l < num_labels; ++l) out[l * stride] += classes[l];
     } else {
-      // Deeper: solid, of no class in particular.
-      float least = INFINITY;
-      for (int l = 1; l < num_labels; ++l) least = std::min(least, classes[l]);
       out[0] += classes[0];
-      for (int l = 1; l < num_labels; ++l) out[l * stride] += least;
+      for (int l = 1; l < num_labels; ++l) out[l * stride] += r.solid_cost;
     }
     said = true;
   }
@@ -237,7 +240,7 @@ PreparedView PrepareView(ViewEvidence ev, double voxel_size_m, const DataTermOpt
     out.rules[p] = MakePixelRule(ev, static_cast<int>(p), voxel_size_m, options,
                                  ev.has_classes() ? &ev.class_cost[p * ev.num_labels] : nullptr);
   out.classes = std::move(ev.class_cost);
-  out.near = MakeNearRule(ev, options);
+  out.near = MakeNearRule(ev, voxel_size_m, options);
   SummarizeTiles(ev.width, ev.height, &out);
   return out;
 }
@@ -330,7 +333,7 @@ bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_si
                   const DataTermOptions& options, int num_labels, float* out, size_t stride) {
   std::vector<float> classes(static_cast<size_t>(std::max(ev.num_labels, num_labels)), 0.0f);
   const PixelRule r = MakePixelRule(ev, pixel, voxel_size_m, options, classes.data());
-  return AddRuleCosts(r, MakeNearRule(ev, options), classes.data(), static_cast<float>(z_m),
+  return AddRuleCosts(r, MakeNearRule(ev, voxel_size_m, options), classes.data(), static_cast<float>(z_m),
                       num_labels, out, stride);
 }
 
