@@ -214,6 +214,9 @@ void AddReconstructCommand(CLI::App& app, Commands& commands) {
       ->capture_default_str();
   sub->add_flag("!--no-class-precision", p.dataterm.class_precision_weighting,
                 "Do not weight class costs by 1 / (1 + sigma(d) / voxel)");
+  sub->add_option("--band-spread", p.dataterm.band_spread,
+                  "Spread each band over its width: beta * min(1, floor / half-width)^P, P in [0, 1] (0 = off)")
+      ->capture_default_str();
   sub->add_option("--class-depth", p.dataterm.class_depth_voxels,
                   "Depth of the layer that receives the class costs, voxels")
       ->capture_default_str();

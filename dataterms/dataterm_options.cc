@@ -29,6 +29,11 @@ double DataTermOptions::BandM(double depth_m, double voxel_size_m) const {
   return std::max(band_voxels * voxel_size_m, band_sigmas * DepthSigmaM(depth_m));
 }
 
+double DataTermOptions::BandWeight(double depth_m, double voxel_size_m) const {
+  if (band_spread == 0) return 1.0;
+  return std::pow(std::min(1.0, band_voxels * voxel_size_m / BandM(depth_m, voxel_size_m)), band_spread);
+}
+
 double DataTermOptions::ClassOffsetM(double depth_m, double voxel_size_m) const {
   return std::max(class_offset_voxels * voxel_size_m, class_offset_sigmas * DepthSigmaM(depth_m));
 }
@@ -52,6 +57,7 @@ bool DataTermOptions::Check(std::string* why) const {
   if (!non_negative(depth_sigma_per_m2))
     return fail("depth_sigma_per_m2", depth_sigma_per_m2, ">= 0");
   if (!positive(band_sigmas)) return fail("band_sigmas", band_sigmas, "> 0");
+  if (!(band_spread >= 0 && band_spread <= 1)) return fail("band_spread", band_spread, "in [0, 1]");
   if (!positive(beta)) return fail("beta", beta, "> 0");
   if (!non_negative(class_weight)) return fail("class_weight", class_weight, ">= 0");
   if (!positive(class_depth_voxels))
@@ -98,6 +104,7 @@ nlohmann::json DataTermOptions::ToJson() const {
           {"class_offset_voxels", class_offset_voxels},
           {"class_offset_sigmas", class_offset_sigmas},
           {"class_precision_weighting", class_precision_weighting},
+          {"band_spread", band_spread},
           {"sky_weight", sky_weight},
           {"free_space_weight", free_space_weight},
           {"free_class_cost_mix", free_class_cost_mix},

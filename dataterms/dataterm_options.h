@@ -74,6 +74,15 @@ struct DataTermOptions {
   // depth is uncertain by many voxels cannot say which voxels its class
   // belongs to, so precise (near) views decide the labels where they see.
   bool class_precision_weighting = true;
+  // How far a pixel's band is spread over its width, in [0, 1]: its cost is
+  // β·w·min(1, floor / δ(d))^band_spread, floor = band_voxels · voxel. A band
+  // at the floor keeps β per voxel. With 0 every voxel of a far view's band,
+  // 2σ(d) wide, says as much as a near view's, and its back half says
+  // "occupied" deeper than a crown's underside; with 1 the whole band says as
+  // much as one at the floor, and roofs that only far views see sink. 0.35:
+  // miou +0.012 and +0.014 on two towns (docs/dataterms.md, "A band spread
+  // over its width").
+  double band_spread = 0.35;
   // Weight γ of the sky term (>= 0): a pixel whose best class is sky rewards
   // free space along its whole ray by γ·min(0, σ_sky − min_{i≠sky} σ_i).
   double sky_weight = 0.5;
@@ -138,6 +147,9 @@ struct DataTermOptions {
   // The band half-width δ(d) and the noise σ(d) at measured depth d, metres.
   double DepthSigmaM(double depth_m) const { return depth_sigma_per_m2 * depth_m * depth_m; }
   double BandM(double depth_m, double voxel_size_m) const;
+  // The factor of a pixel's band cost β·w at measured depth d (1 with
+  // band_spread 0).
+  double BandWeight(double depth_m, double voxel_size_m) const;
   // Where the class layer starts behind the measured depth d, metres.
   double ClassOffsetM(double depth_m, double voxel_size_m) const;
   // How much of the class layer has the labels' own costs, voxels: the

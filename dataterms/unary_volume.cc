@@ -35,7 +35,7 @@ struct PixelRule {
   float solid_cost = 0;                  // deep part of the layer: every occupied label's cost
   float class_end = -INFINITY;
   float free_cost = 0;                   // −free_space_weight · w, or the sky cost
-  float band_cost = 0;                   // β · w
+  float band_cost = 0;                   // β · w · s(d), the band's spread
 };
 
 // The deepest z the pixel says anything about: its band or layer; without a
@@ -102,7 +102,7 @@ PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
   r.band_front = static_cast<float>(d - band);
   r.band_back = static_cast<float>(d + band);
   r.free_cost = -static_cast<float>(options.free_space_weight * w);
-  r.band_cost = static_cast<float>(options.beta * w);
+  r.band_cost = static_cast<float>(options.beta * w * options.BandWeight(d, voxel_size_m));
   if (ev.has_classes()) {
     const double begin = d + options.ClassOffsetM(d, voxel_size_m);
     r.class_begin = static_cast<float>(begin);

@@ -262,6 +262,7 @@ void ReadReconstructKeys(Fields& f, BenchConfiguration* c) {
   f.Number("class_offset_sigmas", &r.dataterm.class_offset_sigmas);
   f.Number("free_class_cost_mix", &r.dataterm.free_class_cost_mix);
   f.Bool("class_precision_weighting", &r.dataterm.class_precision_weighting);
+  f.Number("band_spread", &r.dataterm.band_spread);
   f.Number("sky_weight", &r.dataterm.sky_weight);
   f.Number("free_space_weight", &r.dataterm.free_space_weight);
   f.Number("near_free_fraction", &r.dataterm.near_free_fraction);

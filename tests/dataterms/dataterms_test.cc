@@ -49,33 +49,45 @@ TEST(DataTerms, TvFluxBandOnOneRayMatchesHandComputedCosts) {
   EXPECT_EQ(costs.stats.valid_depth, 16 * 12);
 }
 
-TEST(DataTerms, BandWidensWithTheDepthNoiseModel) {
-  // σ(d) = 0.02 · 2.05² = 0.084 m; 2σ = 0.168 m is wider than the 1-voxel
-  // floor (0.1 m): band [1.882, 2.218]. Hand-computed for the plane at 2.05 m.
-  PlaneScene scene(2.05);
+// TV-Flux on the plane at 2.05 m with σ(d) = 0.02 · d²: 2σ(2.05) = 0.168 m
+// is wider than the 1-voxel floor (0.1 m), band [1.882, 2.218].
+constexpr double kNoisyHalfWidth = 2 * 0.02 * 2.05 * 2.05;
+DataTermOptions NoisyTvFlux(double band_spread) {
   DataTermOptions options;
   options.kind = DataTermKind::kTvFlux;
   options.band_voxels = 1;
   options.depth_sigma_per_m2 = 0.02;
   options.band_sigmas = 2;
   options.free_space_weight = 0.05;
-  const double half = 2 * 0.02 * 2.05 * 2.05;
-  EXPECT_NEAR(options.BandM(2.05, 0.1), half, 1e-12);
-  EXPECT_NEAR(options.BandM(0.5, 0.1), 0.1, 1e-12);  // near: the voxel floor
-  UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  options.band_spread = band_spread;
+  return options;
+}
+
+// Along the plane scene's ray: −0.05 to free space in front of the band, ±band_cost to
+// occupied in it (in front of / behind 2.05 m), nothing behind it; hand-computed.
+void ExpectNoisyBand(const PlaneScene& scene, const UnaryVolume& costs, double band_cost) {
   for (int k = 10; k < scene.spec.dims.z(); ++k) {
     const double z = 0.05 + 0.1 * k;
-    float expect_free = 0, expect_occ = 0;
-    if (z < 2.05 - half) {
-      expect_free = -0.05f;
+    double expect_free = 0, expect_occ = 0;
+    if (z < 2.05 - kNoisyHalfWidth) {
+      expect_free = -0.05;
     } else if (z < 2.05 - 1e-9) {
-      expect_occ = 1.0f;
-    } else if (z <= 2.05 + half) {
-      expect_occ = -1.0f;
+      expect_occ = band_cost;
+    } else if (z <= 2.05 + kNoisyHalfWidth) {
+      expect_occ = -band_cost;
     }
     EXPECT_NEAR(costs.Cost({4, 3, k}, 0), expect_free, 1e-6) << "k=" << k;
     EXPECT_NEAR(costs.Cost({4, 3, k}, 1), expect_occ, 1e-6) << "k=" << k;
   }
+}
+
+TEST(DataTerms, BandWidensWithTheDepthNoiseModel) {
+  PlaneScene scene(2.05);
+  DataTermOptions options = NoisyTvFlux(0);  // every voxel of the band ±β
+  EXPECT_NEAR(options.BandM(2.05, 0.1), kNoisyHalfWidth, 1e-12);
+  EXPECT_NEAR(options.BandM(0.5, 0.1), 0.1, 1e-12);  // near: the voxel floor
+  const UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
+  ExpectNoisyBand(scene, costs, 1.0);
   // k = 19 (z = 1.95) is 1 voxel in front: in the widened band, not carved.
   EXPECT_NEAR(costs.Cost({4, 3, 19}, 1), 1.0f, 1e-6);
   EXPECT_NEAR(costs.Cost({4, 3, 19}, 0), 0.0f, 1e-6);
@@ -83,6 +95,26 @@ TEST(DataTerms, BandWidensWithTheDepthNoiseModel) {
   options.depth_sigma_per_m2 = -1;
   EXPECT_FALSE(options.Check(&why));
   EXPECT_NE(why.find("depth_sigma_per_m2 = -1"), std::string::npos) << why;
+}
+
+TEST(DataTerms, SpreadBandSaysAsMuchAsOneAtTheFloor) {
+  // The band above spread over its width: β · (0.1 / 0.168)^p per voxel, p =
+  // band_spread. The free-space reward in front of it is not scaled.
+  PlaneScene scene(2.05);
+  for (double p : {1.0, 0.5}) {
+    SCOPED_TRACE(p);
+    const DataTermOptions options = NoisyTvFlux(p);
+    const double weight = std::pow(0.1 / kNoisyHalfWidth, p);
+    EXPECT_NEAR(options.BandWeight(2.05, 0.1), weight, 1e-12);
+    EXPECT_EQ(options.BandWeight(0.5, 0.1), 1.0);  // near: the band is at the floor
+    ExpectNoisyBand(scene, AccumulateUnaries(scene.dataset, scene.spec, options), weight);
+  }
+  DataTermOptions options = NoisyTvFlux(0);
+  EXPECT_EQ(options.BandWeight(2.05, 0.1), 1.0);
+  std::string why;
+  options.band_spread = 1.5;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("band_spread = 1.5"), std::string::npos) << why;
 }
 
 TEST(DataTerms, SemanticClassCostsGoBehindTheSurface) {
