@@ -77,7 +77,7 @@ struct DataTermOptions {
   // How far a pixel's band is spread over its width, in [0, 1]: its cost is
   // β·w·min(1, floor / δ(d))^band_spread, floor = band_voxels · voxel. A band
   // at the floor keeps β per voxel. With 0 every voxel of a far view's band,
-  // 2σ(d) wide, says as much as a near view's, and its back half says
+  // of half-width 2σ(d), says as much as a near view's, and its back half says
   // "occupied" deeper than a crown's underside; with 1 the whole band says as
   // much as one at the floor, and roofs that only far views see sink. 0.35:
   // miou +0.012 and +0.014 on two towns (docs/dataterms.md, "A band spread
@@ -87,7 +87,8 @@ struct DataTermOptions {
   // free space along its whole ray by γ·min(0, σ_sky − min_{i≠sky} σ_i).
   double sky_weight = 0.5;
   // Reward of free space in front of the band, per view (>= 0, < beta so that
-  // one outlier depth cannot outvote the band of a well-seen surface). 0.9
+  // one outlier depth cannot outvote the band of a surface near views see; a
+  // far view's spread band, β·s(d), can be below it: band_spread). 0.9
   // rather than a token value: open spaces seen only from far (courtyards seen
   // from the air) need it to stay open against the smoothness, and it trims
   // the voxel of fat that noisy far views leave on facades.

@@ -50,12 +50,12 @@ TEST(DataTerms, TvFluxBandOnOneRayMatchesHandComputedCosts) {
 }
 
 // TV-Flux on the plane at 2.05 m with σ(d) = 0.02 · d²: 2σ(2.05) = 0.168 m
-// is wider than the 1-voxel floor (0.1 m), band [1.882, 2.218].
+// is wider than the 1.5-voxel floor (0.15 m), band [1.882, 2.218].
 constexpr double kNoisyHalfWidth = 2 * 0.02 * 2.05 * 2.05;
 DataTermOptions NoisyTvFlux(double band_spread) {
   DataTermOptions options;
   options.kind = DataTermKind::kTvFlux;
-  options.band_voxels = 1;
+  options.band_voxels = 1.5;
   options.depth_sigma_per_m2 = 0.02;
   options.band_sigmas = 2;
   options.free_space_weight = 0.05;
@@ -83,9 +83,9 @@ void ExpectNoisyBand(const PlaneScene& scene, const UnaryVolume& costs, double b
 
 TEST(DataTerms, BandWidensWithTheDepthNoiseModel) {
   PlaneScene scene(2.05);
-  DataTermOptions options = NoisyTvFlux(0);  // every voxel of the band ±β
+  DataTermOptions options = NoisyTvFlux(0);  // every voxel of the band ±β (the spread: next test)
   EXPECT_NEAR(options.BandM(2.05, 0.1), kNoisyHalfWidth, 1e-12);
-  EXPECT_NEAR(options.BandM(0.5, 0.1), 0.1, 1e-12);  // near: the voxel floor
+  EXPECT_NEAR(options.BandM(0.5, 0.1), 0.15, 1e-12);  // near: the floor
   const UnaryVolume costs = AccumulateUnaries(scene.dataset, scene.spec, options);
   ExpectNoisyBand(scene, costs, 1.0);
   // k = 19 (z = 1.95) is 1 voxel in front: in the widened band, not carved.
@@ -97,14 +97,15 @@ TEST(DataTerms, BandWidensWithTheDepthNoiseModel) {
   EXPECT_NE(why.find("depth_sigma_per_m2 = -1"), std::string::npos) << why;
 }
 
-TEST(DataTerms, SpreadBandSaysAsMuchAsOneAtTheFloor) {
-  // The band above spread over its width: β · (0.1 / 0.168)^p per voxel, p =
-  // band_spread. The free-space reward in front of it is not scaled.
+TEST(DataTerms, SpreadBandIsWeightedByFloorOverHalfWidth) {
+  // The band above spread over its width: β · (0.15 / 0.168)^p per voxel, p =
+  // band_spread (p = 1: as much in all as a band at the floor). The
+  // free-space reward in front of it is not scaled.
   PlaneScene scene(2.05);
   for (double p : {1.0, 0.5}) {
     SCOPED_TRACE(p);
     const DataTermOptions options = NoisyTvFlux(p);
-    const double weight = std::pow(0.1 / kNoisyHalfWidth, p);
+    const double weight = std::pow(0.15 / kNoisyHalfWidth, p);
     EXPECT_NEAR(options.BandWeight(2.05, 0.1), weight, 1e-12);
     EXPECT_EQ(options.BandWeight(0.5, 0.1), 1.0);  // near: the band is at the floor
     ExpectNoisyBand(scene, AccumulateUnaries(scene.dataset, scene.spec, options), weight);

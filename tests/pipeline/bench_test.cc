@@ -241,9 +241,11 @@ TEST_F(BenchTest, ClassLayerKeysReachTheDataTermOptions) {
   s["configurations"][1]["free_class_cost_mix"] = 0.25;
   s["configurations"][1]["class_precision_weighting"] = false;
   s["configurations"][1]["evidence_budget_mib"] = 64;
+  s["configurations"][1]["band_spread"] = 0.75;
   const BenchSuite suite = ParseBenchSuite(s, dir_ / "suite.json");
   const DataTermOptions& set = suite.configurations[1].reconstruct.dataterm;
   EXPECT_EQ(set.evidence_budget_mib, 64);
+  EXPECT_EQ(set.band_spread, 0.75);
   EXPECT_EQ(set.class_offset_sigmas, 1.5);
   EXPECT_EQ(set.free_class_cost_mix, 0.25);
   EXPECT_FALSE(set.class_precision_weighting);
@@ -253,6 +255,7 @@ TEST_F(BenchTest, ClassLayerKeysReachTheDataTermOptions) {
   EXPECT_EQ(other.class_offset_sigmas, defaults.class_offset_sigmas);
   EXPECT_EQ(other.free_class_cost_mix, defaults.free_class_cost_mix);
   EXPECT_EQ(other.class_precision_weighting, defaults.class_precision_weighting);
+  EXPECT_EQ(other.band_spread, defaults.band_spread);
   s["configurations"][1]["free_class_cost_mix"] = 2.0;
   try {
     ParseBenchSuite(s, dir_ / "suite.json");
