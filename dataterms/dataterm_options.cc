@@ -29,9 +29,10 @@ double DataTermOptions::BandM(double depth_m, double voxel_size_m) const {
   return std::max(band_voxels * voxel_size_m, band_sigmas * DepthSigmaM(depth_m));
 }
 
-double DataTermOptions::BandWeight(double depth_m, double voxel_size_m) const {
-  if (band_spread == 0) return 1.0;
-  return std::pow(std::min(1.0, band_voxels * voxel_size_m / BandM(depth_m, voxel_size_m)), band_spread);
+double DataTermOptions::BandWeight(double band_m, double voxel_size_m) const {
+  const double floor_m = band_voxels * voxel_size_m;
+  // A band at its floor (every near pixel) needs no pow: the term's per-pixel hot path.
+  return band_spread == 0 || band_m <= floor_m ? 1.0 : std::pow(floor_m / band_m, band_spread);
 }
 
 double DataTermOptions::ClassOffsetM(double depth_m, double voxel_size_m) const {

@@ -148,9 +148,9 @@ struct DataTermOptions {
   // The band half-width δ(d) and the noise σ(d) at measured depth d, metres.
   double DepthSigmaM(double depth_m) const { return depth_sigma_per_m2 * depth_m * depth_m; }
   double BandM(double depth_m, double voxel_size_m) const;
-  // The factor of a pixel's band cost β·w at measured depth d (1 with
-  // band_spread 0).
-  double BandWeight(double depth_m, double voxel_size_m) const;
+  // The factor of the band cost β·w of a band of half-width band_m (BandM of
+  // the pixel's depth): 1 at the floor or with band_spread 0.
+  double BandWeight(double band_m, double voxel_size_m) const;
   // Where the class layer starts behind the measured depth d, metres.
   double ClassOffsetM(double depth_m, double voxel_size_m) const;
   // How much of the class layer has the labels' own costs, voxels: the

@@ -102,7 +102,7 @@ PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
   r.band_front = static_cast<float>(d - band);
   r.band_back = static_cast<float>(d + band);
   r.free_cost = -static_cast<float>(options.free_space_weight * w);
-  r.band_cost = static_cast<float>(options.beta * w * options.BandWeight(d, voxel_size_m));
+  r.band_cost = static_cast<float>(options.beta * w * options.BandWeight(band, voxel_size_m));
   if (ev.has_classes()) {
     const double begin = d + options.ClassOffsetM(d, voxel_size_m);
     r.class_begin = static_cast<float>(begin);

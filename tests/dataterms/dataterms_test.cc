@@ -106,12 +106,12 @@ TEST(DataTerms, SpreadBandIsWeightedByFloorOverHalfWidth) {
     SCOPED_TRACE(p);
     const DataTermOptions options = NoisyTvFlux(p);
     const double weight = std::pow(0.15 / kNoisyHalfWidth, p);
-    EXPECT_NEAR(options.BandWeight(2.05, 0.1), weight, 1e-12);
-    EXPECT_EQ(options.BandWeight(0.5, 0.1), 1.0);  // near: the band is at the floor
+    EXPECT_NEAR(options.BandWeight(options.BandM(2.05, 0.1), 0.1), weight, 1e-12);
+    EXPECT_EQ(options.BandWeight(options.BandM(0.5, 0.1), 0.1), 1.0);  // near: the band is at the floor
     ExpectNoisyBand(scene, AccumulateUnaries(scene.dataset, scene.spec, options), weight);
   }
   DataTermOptions options = NoisyTvFlux(0);
-  EXPECT_EQ(options.BandWeight(2.05, 0.1), 1.0);
+  EXPECT_EQ(options.BandWeight(options.BandM(2.05, 0.1), 0.1), 1.0);
   std::string why;
   options.band_spread = 1.5;
   EXPECT_FALSE(options.Check(&why));
