@@ -52,29 +52,29 @@ float NearFreeCost(const ViewEvidence& ev, const DataTermOptions& options) {
   return -static_cast<float>(options.camera_free_weight * options.beta * ev.near_free_weight);
 }
 
-// The view-wide part of the rule: inside the clearance every pixel rewards
-// free space by at least near_cost (−∞ depth: no clearance).
-struct NearRule {
-  float depth = -INFINITY;
-  float cost = 0;
+// The view-wide part of the rule: inside the clearance (z < near_depth) every
+// pixel rewards free space by at least near_cost (−∞ depth: no clearance).
+struct ViewRule {
+  float near_depth = -INFINITY;
+  float near_cost = 0;
   // The class layer's labelled part, metres: (class_begin, class_begin + label_depth]
   // has the labels' own costs, the rest of the layer solid_cost.
   float label_depth = 0;
 };
 
-NearRule MakeNearRule(const ViewEvidence& ev, double voxel_size_m, const DataTermOptions& options) {
-  NearRule n;
+ViewRule MakeViewRule(const ViewEvidence& ev, double voxel_size_m, const DataTermOptions& options) {
+  ViewRule n;
   n.label_depth = static_cast<float>(options.LabelledClassDepthVoxels() * voxel_size_m);
   if (ev.near_free_depth > 0) {
-    n.depth = ev.near_free_depth;
-    n.cost = NearFreeCost(ev, options);
+    n.near_depth = ev.near_free_depth;
+    n.near_cost = NearFreeCost(ev, options);
   }
   return n;
 }
 
 // The free-space reward of a pixel at depth z in front of its band.
-inline float FreeCostAt(const PixelRule& r, const NearRule& near, float z) {
-  return z < near.depth ? std::min(near.cost, r.free_cost) : r.free_cost;
+inline float FreeCostAt(const PixelRule& r, const ViewRule& view, float z) {
+  return z < view.near_depth ? std::min(view.near_cost, r.free_cost) : r.free_cost;
 }
 
 // The rule of one pixel and, when the view has classes, its class costs
@@ -121,10 +121,10 @@ PixelRule MakePixelRule(const ViewEvidence& ev, int pixel, double voxel_size_m,
 // Adds the pixel's costs at depth z to out[l * stride]; false when the pixel
 // says nothing there. `classes` holds the scaled class costs (unused when the
 // rule has no class layer).
-inline bool AddRuleCosts(const PixelRule& r, const NearRule& near, const float* classes, float z,
+inline bool AddRuleCosts(const PixelRule& r, const ViewRule& view, const float* classes, float z,
                          int num_labels, float* out, size_t stride) {
   if (z < r.band_front) {
-    out[0] += FreeCostAt(r, near, z);
+    out[0] += FreeCostAt(r, view, z);
     return true;
   }
   bool said = false;
@@ -135,7 +135,7 @@ inline bool AddRuleCosts(const PixelRule& r, const NearRule& near, const float* 
     said = true;
   }
   if (z > r.class_begin && z <= r.class_end) {
-    if (z <= r.class_begin + near.label_depth) {
+    if (z <= r.class_begin + view.label_depth) {
       for (int l = 0; l < num_labels; ++l) out[l * stride] += classes[l];
     } else {
       out[0] += classes[0];
@@ -163,7 +163,7 @@ struct PreparedView {
   std::vector<PixelRule> rules;  // per pixel
   std::vector<float> classes;    // per pixel, num_labels scaled class costs; empty without
   std::vector<TileSummary> tiles;  // tiles_x · tiles_y, row-major
-  NearRule near;
+  ViewRule shared;
   int width = 0, tiles_x = 0, tiles_y = 0;
   ViewEvidenceStats stats;
 };
@@ -221,7 +221,7 @@ BlockCase Classify(const BlockFootprint& f, const PreparedView& view, int height
                       f.max_u < width - kPixelEps && f.max_v < height - kPixelEps;
   if (f.max_z < min_front - z_eps) {
     // Reaching into the clearance: the free cost depends on z, voxel by voxel.
-    if (!inside || !uniform || f.min_z < view.near.depth + z_eps) return BlockCase::kFrontOnly;
+    if (!inside || !uniform || f.min_z < view.shared.near_depth + z_eps) return BlockCase::kFrontOnly;
     *free_cost = first;
     return BlockCase::kFreeOnly;
   }
@@ -240,7 +240,7 @@ PreparedView PrepareView(ViewEvidence ev, double voxel_size_m, const DataTermOpt
     out.rules[p] = MakePixelRule(ev, static_cast<int>(p), voxel_size_m, options,
                                  ev.has_classes() ? &ev.class_cost[p * ev.num_labels] : nullptr);
   out.classes = std::move(ev.class_cost);
-  out.near = MakeNearRule(ev, voxel_size_m, options);
+  out.shared = MakeViewRule(ev, voxel_size_m, options);
   SummarizeTiles(ev.width, ev.height, &out);
   return out;
 }
@@ -277,7 +277,7 @@ void AddBlockCosts(const BlockLayout& layout, int b, const ViewProjector& proj,
     }
     case BlockCase::kFrontOnly:
       ForEachVoxelInBlock(layout, b, proj, [&](int v, double z, int pixel) {
-        block[v] += FreeCostAt(rules[pixel], view.near, static_cast<float>(z));
+        block[v] += FreeCostAt(rules[pixel], view.shared, static_cast<float>(z));
         seen[v] = 1;
       });
       return;
@@ -287,7 +287,7 @@ void AddBlockCosts(const BlockLayout& layout, int b, const ViewProjector& proj,
   const float* classes = view.classes.empty() ? nullptr : view.classes.data();
   ForEachVoxelInBlock(layout, b, proj, [&](int v, double z, int pixel) {
     const float* c = classes ? classes + static_cast<size_t>(pixel) * n : nullptr;
-    if (AddRuleCosts(rules[pixel], view.near, c, static_cast<float>(z), n, block + v,
+    if (AddRuleCosts(rules[pixel], view.shared, c, static_cast<float>(z), n, block + v,
                      kDataBlockVoxels))
       seen[v] = 1;
   });
@@ -333,7 +333,7 @@ bool AddViewCosts(const ViewEvidence& ev, int pixel, double z_m, double voxel_si
                   const DataTermOptions& options, int num_labels, float* out, size_t stride) {
   std::vector<float> classes(static_cast<size_t>(std::max(ev.num_labels, num_labels)), 0.0f);
   const PixelRule r = MakePixelRule(ev, pixel, voxel_size_m, options, classes.data());
-  return AddRuleCosts(r, MakeNearRule(ev, voxel_size_m, options), classes.data(), static_cast<float>(z_m),
+  return AddRuleCosts(r, MakeViewRule(ev, voxel_size_m, options), classes.data(), static_cast<float>(z_m),
                       num_labels, out, stride);
 }
 
